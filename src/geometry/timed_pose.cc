@@ -1,0 +1,83 @@
+#include "geometry/timed_pose.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "util/text_lines.h"
+
+namespace lvba {
+
+TimedPose ParseTumLine(const std::string& line, const std::string& where) {
+  const std::vector<std::string> fields = SplitFields(line);
+  if (fields.size() != 8) {
+    throw FormatError(where + ": expected 8 fields 't tx ty tz qx qy qz qw', found " +
+                      std::to_string(fields.size()));
+  }
+  double v[8];
+  static const char* kNames[8] = {"t", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
+  for (int i = 0; i < 8; ++i) {
+    if (!ParseDouble(fields[i], &v[i])) {
+      throw FormatError(where + ": field " + kNames[i] + " is not a finite number: '" + fields[i] +
+                        "'");
+    }
+  }
+  const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
+  if (q.norm() < 1e-9) throw FormatError(where + ": the quaternion (qx qy qz qw) is zero");
+  TimedPose pose;
+  pose.timestamp = v[0];
+  pose.world_from_sensor = Rigid3d(q, Eigen::Vector3d(v[1], v[2], v[3]));
+  return pose;
+}
+
+std::string FormatTumLine(const TimedPose& pose) {
+  const Eigen::Quaterniond& q = pose.world_from_sensor.rotation;
+  const Eigen::Vector3d& t = pose.world_from_sensor.translation;
+  char buffer[512];
+  std::snprintf(buffer, sizeof(buffer), "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g",
+                pose.timestamp, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+  return buffer;
+}
+
+std::vector<TimedPose> ReadTumFile(const std::string& path) {
+  TextLineReader reader(path);
+  std::vector<TimedPose> poses;
+  std::string line;
+  while (reader.NextDataLine(&line)) {
+    poses.push_back(ParseTumLine(line, path + ":" + std::to_string(reader.line_number())));
+  }
+  return poses;
+}
+
+void WriteTumFile(const std::string& path, const std::vector<TimedPose>& poses) {
+  AtomicFile file(path, /*binary=*/false);
+  file.stream() << "# timestamp tx ty tz qx qy qz qw (world_from_sensor)\n";
+  for (const TimedPose& pose : poses) file.stream() << FormatTumLine(pose) << "\n";
+  file.Commit();
+}
+
+size_t NearestPoseIndex(const std::vector<TimedPose>& sorted_poses, double timestamp) {
+  auto it = std::lower_bound(
+      sorted_poses.begin(), sorted_poses.end(), timestamp,
+      [](const TimedPose& pose, double t) { return pose.timestamp < t; });
+  if (it == sorted_poses.end()) return sorted_poses.size() - 1;
+  const size_t i = static_cast<size_t>(it - sorted_poses.begin());
+  if (i == 0) return 0;
+  return (timestamp - sorted_poses[i - 1].timestamp <= it->timestamp - timestamp) ? i - 1 : i;
+}
+
+Rigid3d InterpolatePose(const std::vector<TimedPose>& sorted_poses, double timestamp) {
+  auto it = std::lower_bound(
+      sorted_poses.begin(), sorted_poses.end(), timestamp,
+      [](const TimedPose& pose, double t) { return pose.timestamp < t; });
+  if (it == sorted_poses.begin()) return sorted_poses.front().world_from_sensor;
+  if (it == sorted_poses.end()) return sorted_poses.back().world_from_sensor;
+  const TimedPose& b = *it;
+  const TimedPose& a = *(it - 1);
+  const double span = b.timestamp - a.timestamp;
+  const double s = span > 0 ? (timestamp - a.timestamp) / span : 0.0;
+  return InterpolateRigid3d(a.world_from_sensor, b.world_from_sensor, s);
+}
+
+}  // namespace lvba

@@ -1,0 +1,35 @@
+#pragma once
+// Time-stamped world_from_sensor transforms, TUM trajectory files and interpolation at a time.
+// TUM lines are "t tx ty tz qx qy qz qw" (quaternion w last), holding world_from_sensor.
+
+#include <string>
+#include <vector>
+
+#include "geometry/rigid3.h"
+
+namespace lvba {
+
+struct TimedPose {
+  double timestamp = 0.0;
+  Rigid3d world_from_sensor;
+};
+
+// Parses one TUM line; `where` ("file:line") prefixes the error. Throws FormatError on a wrong
+// field count, a non-number, NaN/inf, or a zero quaternion. The quaternion is normalised.
+TimedPose ParseTumLine(const std::string& line, const std::string& where);
+// 17 significant digits, so write -> read is exact.
+std::string FormatTumLine(const TimedPose& pose);
+
+// Reads a TUM file, skipping '#' comments and blank lines. Throws IoError / FormatError.
+std::vector<TimedPose> ReadTumFile(const std::string& path);
+// Written atomically (temporary file, then rename).
+void WriteTumFile(const std::string& path, const std::vector<TimedPose>& poses);
+
+// Index of the pose nearest in time in a time-sorted trajectory (must be non-empty).
+size_t NearestPoseIndex(const std::vector<TimedPose>& sorted_poses, double timestamp);
+
+// world_from_sensor at `timestamp` by slerp/lerp between the two bracketing poses of a
+// time-sorted trajectory; clamps to the first/last pose outside the covered interval.
+Rigid3d InterpolatePose(const std::vector<TimedPose>& sorted_poses, double timestamp);
+
+}  // namespace lvba

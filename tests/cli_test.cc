@@ -1,0 +1,49 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "colmap_io/model_io.h"
+#include "support/random_reconstruction.h"
+#include "support/run_command.h"
+#include "support/temp_dir.h"
+
+namespace lvba {
+namespace {
+
+const std::string kLvba = LVBA_BINARY;
+
+TEST(Cli, HelpListsCommandsAndExitsZero) {
+  const auto result = testing::RunCommand(kLvba + " --help");
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_NE(result.output.find("convert-model"), std::string::npos) << result.output;
+  EXPECT_EQ(testing::RunCommand(kLvba + " convert-model --help").exit_code, 0);
+}
+
+TEST(Cli, BadInputIsOneClearLineAndExitOne) {
+  testing::TempDir dir;
+  const auto result =
+      testing::RunCommand(kLvba + " convert-model --input " + dir / "missing" + " --output " + dir / "out");
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("lvba: error: " + dir / "missing"), std::string::npos) << result.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+TEST(Cli, BadCommandLineExitsTwo) {
+  EXPECT_EQ(testing::RunCommand(kLvba + " convert-model --output-type XML --input a --output b").exit_code, 2);
+  EXPECT_EQ(testing::RunCommand(kLvba + " no-such-command").exit_code, 2);
+}
+
+TEST(Cli, ConvertModelWritesTheRequestedFormat) {
+  testing::TempDir dir;
+  const Reconstruction rec = testing::MakeRandomReconstruction(70);
+  WriteModel(dir / "in", rec, ModelFormat::kBinary);
+  const auto result = testing::RunCommand(kLvba + " convert-model --input " + dir / "in" +
+                                          " --output " + dir / "out" + " --output-type TXT");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/images.txt"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/images.bin"));
+  EXPECT_EQ(testing::DescribeDifference(rec, ReadModel(dir / "out")), "");
+}
+
+}  // namespace
+}  // namespace lvba

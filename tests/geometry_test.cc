@@ -1,0 +1,128 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+
+#include "geometry/rigid3.h"
+#include "geometry/timed_pose.h"
+#include "support/temp_dir.h"
+#include "util/error.h"
+
+namespace lvba {
+namespace {
+
+Rigid3d RandomRigid(std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  return Rigid3d(Eigen::Quaterniond(u(*rng), u(*rng), u(*rng), u(*rng)),
+                 Eigen::Vector3d(5 * u(*rng), 5 * u(*rng), 5 * u(*rng)));
+}
+
+TEST(Rigid3d, ComposeAndInverseAgreeWithMatrices) {
+  std::mt19937 rng(1);
+  for (int i = 0; i < 20; ++i) {
+    const Rigid3d b_from_a = RandomRigid(&rng), c_from_b = RandomRigid(&rng);
+    const Eigen::Vector3d x_a(0.3, -2.0, 7.0);
+    const Rigid3d c_from_a = c_from_b * b_from_a;
+    EXPECT_LT((c_from_a * x_a - c_from_b * (b_from_a * x_a)).norm(), 1e-12);
+    EXPECT_LT((c_from_a.ToMatrix4d() - c_from_b.ToMatrix4d() * b_from_a.ToMatrix4d()).norm(), 1e-12);
+    EXPECT_LT((b_from_a.Inverse() * (b_from_a * x_a) - x_a).norm(), 1e-12);
+    EXPECT_LT((b_from_a.Inverse().ToMatrix4d() - b_from_a.ToMatrix4d().inverse()).norm(), 1e-12);
+  }
+}
+
+TEST(Rigid3d, FromMatrixReorthonormalisesRoundedRotation) {
+  std::mt19937 rng(2);
+  const Rigid3d original = RandomRigid(&rng);
+  Eigen::Matrix4d m = original.ToMatrix4d();
+  // 6 decimals, as in many calibration files: no longer exactly orthonormal.
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = std::round(m(r, c) * 1e6) / 1e6;
+  const Rigid3d back = Rigid3d::FromMatrix4d(m);
+  EXPECT_NEAR(back.rotation.norm(), 1.0, 1e-15);
+  EXPECT_LT(RotationDifferenceDeg(back.rotation, original.rotation), 1e-4);
+  EXPECT_LT(TranslationDifference(back, original), 1e-6);
+}
+
+TEST(Rigid3d, CameraCentreFromCamFromWorld) {
+  const Eigen::Vector3d centre(1, 2, 3);
+  const Eigen::Quaterniond world_from_cam_rotation(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized()));
+  const Rigid3d world_from_cam(world_from_cam_rotation, centre);
+  EXPECT_LT((world_from_cam.Inverse().OriginInSource() - centre).norm(), 1e-12);
+}
+
+TEST(Rigid3d, InterpolationEndpointsAndMidpoint) {
+  const Rigid3d a(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, 0));
+  const Rigid3d b(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ())),
+                  Eigen::Vector3d(2, 0, 0));
+  EXPECT_LT(RotationDifferenceDeg(InterpolateRigid3d(a, b, 0).rotation, a.rotation), 1e-9);
+  EXPECT_LT(RotationDifferenceDeg(InterpolateRigid3d(a, b, 1).rotation, b.rotation), 1e-9);
+  const Rigid3d mid = InterpolateRigid3d(a, b, 0.5);
+  EXPECT_NEAR(RotationDifferenceDeg(mid.rotation, a.rotation), 45.0, 1e-9);
+  EXPECT_LT((mid.translation - Eigen::Vector3d(1, 0, 0)).norm(), 1e-12);
+}
+
+TEST(TimedPose, TumLineRoundTripIsExact) {
+  std::mt19937 rng(3);
+  for (int i = 0; i < 50; ++i) {
+    TimedPose pose{1317384506.123456789 + i * 0.1, RandomRigid(&rng)};
+    const TimedPose back = ParseTumLine(FormatTumLine(pose), "test");
+    EXPECT_EQ(back.timestamp, pose.timestamp);
+    EXPECT_EQ(back.world_from_sensor.translation, pose.world_from_sensor.translation);
+    EXPECT_LT(RotationDifferenceDeg(back.world_from_sensor.rotation, pose.world_from_sensor.rotation), 1e-12);
+  }
+}
+
+TEST(TimedPose, TumLineIsQuaternionWLast) {
+  const TimedPose pose = ParseTumLine("5 1 2 3 0 0 0.7071067811865476 0.7071067811865476", "x");
+  EXPECT_NEAR(pose.world_from_sensor.rotation.w(), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(pose.world_from_sensor.rotation.z(), std::sqrt(0.5), 1e-12);
+  EXPECT_EQ(pose.world_from_sensor.translation, Eigen::Vector3d(1, 2, 3));
+}
+
+TEST(TimedPose, BadTumFileNamesFileAndLine) {
+  testing::TempDir dir;
+  const std::string path = dir / "poses.txt";
+  std::ofstream(path) << "# comment\n0 0 0 0 0 0 0 1\n\n1 0 0 0 0 0 nan 1\n";
+  try {
+    ReadTumFile(path);
+    FAIL() << "expected a FormatError";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("qz"), std::string::npos) << e.what();
+  }
+  std::ofstream(path) << "0 0 0 0 0 0 1\n";
+  EXPECT_THROW(ReadTumFile(path), FormatError);
+  std::ofstream(path) << "0 0 0 0 0 0 0 0\n";
+  EXPECT_THROW(ReadTumFile(path), FormatError);
+  EXPECT_THROW(ReadTumFile(dir / "missing.txt"), IoError);
+}
+
+TEST(TimedPose, FileRoundTrip) {
+  testing::TempDir dir;
+  std::mt19937 rng(4);
+  std::vector<TimedPose> poses;
+  for (int i = 0; i < 10; ++i) poses.push_back({0.1 * i, RandomRigid(&rng)});
+  WriteTumFile(dir / "p.txt", poses);
+  const std::vector<TimedPose> back = ReadTumFile(dir / "p.txt");
+  ASSERT_EQ(back.size(), poses.size());
+  for (size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_EQ(back[i].world_from_sensor.translation, poses[i].world_from_sensor.translation);
+  }
+}
+
+TEST(TimedPose, NearestAndInterpolatedPose) {
+  std::vector<TimedPose> poses;
+  for (int i = 0; i < 5; ++i) {
+    poses.push_back({1.0 * i, Rigid3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(i, 0, 0))});
+  }
+  EXPECT_EQ(NearestPoseIndex(poses, -3.0), 0u);
+  EXPECT_EQ(NearestPoseIndex(poses, 1.4), 1u);
+  EXPECT_EQ(NearestPoseIndex(poses, 1.6), 2u);
+  EXPECT_EQ(NearestPoseIndex(poses, 99.0), 4u);
+  EXPECT_NEAR(InterpolatePose(poses, 2.25).translation.x(), 2.25, 1e-12);
+  EXPECT_NEAR(InterpolatePose(poses, -1.0).translation.x(), 0.0, 1e-12);
+  EXPECT_NEAR(InterpolatePose(poses, 7.0).translation.x(), 4.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace lvba
