@@ -3,17 +3,47 @@ add_library(lvba_core
   util/error.cc
   util/atomic_file.cc
   util/text_lines.cc
+  util/nearest_name.cc
+  util/file_list.cc
+  util/progress.cc
+  util/atomic_directory.cc
   geometry/rigid3.cc
   geometry/timed_pose.cc
   camera/camera_model.cc
   scene/camera.cc
   scene/reconstruction.cc
+  image/image.cc
 )
 target_include_directories(lvba_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lvba_core PUBLIC Eigen3::Eigen)
+target_link_libraries(lvba_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+# Images (OpenCV stays inside image_io.cc).
+add_library(lvba_image image/image_io.cc)
+target_link_libraries(lvba_image PUBLIC lvba_core PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+
+# Datasets: the rig, frames and poses of every input format, and frame selection.
+add_library(lvba_dataset
+  dataset/dataset.cc
+  dataset/dataset_loader.cc
+  dataset/folder_format.cc
+  dataset/kitti_calib.cc
+  dataset/kitti_odometry.cc
+  dataset/kitti_raw.cc
+)
+target_link_libraries(lvba_dataset PUBLIC lvba_core PRIVATE lvba_lidar lvba_image yaml-cpp)
+
+# The rig simulator (scene, textures, trajectories, sensors) with ground truth.
+add_library(lvba_simulator
+  simulator/lidar_model.cc
+  simulator/scene.cc
+  simulator/simulator.cc
+  simulator/texture.cc
+  simulator/world_builder.cc
+)
+target_link_libraries(lvba_simulator PUBLIC lvba_core PRIVATE lvba_dataset lvba_lidar lvba_image OpenMP::OpenMP_CXX)
 
 # The command-line front end; main.cc only dispatches.
 add_library(lvba_cli
   cli/commands.cc
 )
-target_link_libraries(lvba_cli PUBLIC lvba_core lvba_colmap_io CLI11::CLI11)
+target_link_libraries(lvba_cli PUBLIC lvba_core lvba_colmap_io lvba_dataset lvba_simulator CLI11::CLI11)

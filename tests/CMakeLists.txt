@@ -4,17 +4,19 @@ add_library(lvba_test_support
   support/random_reconstruction.cc
   support/run_command.cc
   support/temp_dir.cc
+  support/data_dir.cc
 )
+target_compile_definitions(lvba_test_support PRIVATE
+  LVBA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 target_include_directories(lvba_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lvba_test_support PUBLIC lvba_core)
 
 # One executable per area keeps link time low on 2 cores.
 function(lvba_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE lvba_test_support lvba_colmap_io SQLite::SQLite3
-                        GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "LVBA_DATA_DIR=$ENV{LVBA_DATA_DIR}")
+  target_link_libraries(${name} PRIVATE lvba_test_support lvba_colmap_io lvba_dataset lvba_lidar
+                        lvba_image lvba_simulator SQLite::SQLite3 GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 lvba_add_test(core_tests geometry_test.cc camera_model_test.cc reconstruction_test.cc)
@@ -23,3 +25,11 @@ lvba_add_test(colmap_interop_tests colmap_interop_test.cc)
 lvba_add_test(cli_tests cli_test.cc)
 target_compile_definitions(cli_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>")
 add_dependencies(cli_tests lvba)
+lvba_add_test(dataset_tests dataset_test.cc kitti_odometry_test.cc)
+lvba_add_test(simulator_tests simulator_test.cc)
+lvba_add_test(kitti_raw_tests kitti_raw_test.cc)
+# PCL's writers are the reference for our PCD/PLY readers (PCL only in this test).
+lvba_add_test(point_cloud_format_tests point_cloud_formats_test.cc)
+target_link_libraries(point_cloud_format_tests PRIVATE ${PCL_LIBRARIES})
+target_include_directories(point_cloud_format_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(point_cloud_format_tests PRIVATE ${PCL_DEFINITIONS})

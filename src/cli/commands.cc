@@ -7,7 +7,11 @@
 #include <memory>
 
 #include "colmap_io/model_io.h"
+#include "dataset/dataset_loader.h"
+#include "simulator/simulator.h"
 #include "util/error.h"
+#include "util/progress.h"
+#include "util/text_lines.h"
 
 namespace lvba {
 namespace {
@@ -40,6 +44,95 @@ void AddConvertModel(CLI::App* app) {
   });
 }
 
+// "A,B" -> two numbers, for options like --pose-noise T_M,R_DEG.
+std::pair<double, double> ParsePair(const std::string& text, const std::string& option) {
+  const size_t comma = text.find(',');
+  double a, b;
+  if (comma == std::string::npos || !ParseDouble(text.substr(0, comma), &a) || !ParseDouble(text.substr(comma + 1), &b)) {
+    throw OptionError(option + ": expected two numbers 'A,B', got '" + text + "'");
+  }
+  return {a, b};
+}
+
+void AddSimulate(CLI::App* app) {
+  auto* cmd = app->add_subcommand("simulate",
+                                  "Simulate a LiDAR + camera rig in a textured scene; writes the lvba folder "
+                                  "format with ground truth (gt/)");
+  struct Options {
+    SimulatorOptions sim;
+    std::string out, pose_noise, lidar_drift, extrinsic_error, exposure_range;
+  };
+  auto opt = std::make_shared<Options>();
+  SimulatorOptions& s = opt->sim;
+  auto pair_text = [](double a, double b) { return std::to_string(a).substr(0, 6) + "," + std::to_string(b).substr(0, 6); };
+  opt->pose_noise = pair_text(s.pose_noise_m, s.pose_noise_deg);
+  opt->lidar_drift = pair_text(s.lidar_drift_m, s.lidar_drift_deg);
+  opt->extrinsic_error = pair_text(s.extrinsic_error_m, s.extrinsic_error_deg);
+  opt->exposure_range = pair_text(s.exposure_min, s.exposure_max);
+  cmd->add_option("--out", opt->out, "output folder (replaced atomically)")->required();
+  cmd->add_option("--frames", s.frames, "number of LiDAR and camera frames (10 Hz)")->capture_default_str();
+  cmd->add_option("--seed", s.seed, "random seed (same seed, same files)")->capture_default_str();
+  cmd->add_option("--width", s.width, "image width")->capture_default_str();
+  cmd->add_option("--height", s.height, "image height")->capture_default_str();
+  cmd->add_option("--trajectory", s.trajectory, "street (car drive) or loop (handheld loop back to the start)")
+      ->capture_default_str();
+  cmd->add_option("--lidar", s.lidar, "spinning32, spinning64 or livox")->capture_default_str();
+  cmd->add_option("--pose-noise", opt->pose_noise, "T_M,R_DEG: independent error of each initial camera pose")
+      ->capture_default_str();
+  cmd->add_option("--lidar-drift", opt->lidar_drift,
+                  "T_M,R_DEG: random-walk error per frame of the initial LiDAR and camera poses")
+      ->capture_default_str();
+  cmd->add_option("--extrinsic-error", opt->extrinsic_error, "T_M,R_DEG: error of rig.yaml's lidar_from_cam")
+      ->capture_default_str();
+  cmd->add_option("--time-offset", s.time_offset, "seconds by which the initial camera poses lag the images")
+      ->capture_default_str();
+  cmd->add_option("--exposure-range", opt->exposure_range, "LO,HI: range of the per-frame exposure")
+      ->capture_default_str();
+  cmd->add_option("--image-noise", s.image_noise, "sigma of the image noise in 8-bit levels")->capture_default_str();
+  cmd->callback([opt] {
+    SimulatorOptions& s = opt->sim;
+    std::tie(s.pose_noise_m, s.pose_noise_deg) = ParsePair(opt->pose_noise, "--pose-noise");
+    std::tie(s.lidar_drift_m, s.lidar_drift_deg) = ParsePair(opt->lidar_drift, "--lidar-drift");
+    std::tie(s.extrinsic_error_m, s.extrinsic_error_deg) = ParsePair(opt->extrinsic_error, "--extrinsic-error");
+    std::tie(s.exposure_min, s.exposure_max) = ParsePair(opt->exposure_range, "--exposure-range");
+    const SimulationSummary summary = Simulate(s, opt->out);
+    std::cout << "simulate: " << summary.images << " images, " << summary.lidar_points << " LiDAR points -> "
+              << opt->out << "\n";
+  });
+}
+
+void AddInspect(CLI::App* app) {
+  auto* cmd = app->add_subcommand("inspect", "Load a dataset (any format) and print what was found");
+  struct Options {
+    std::string dataset, frames;
+    DatasetLoadOptions load;
+  };
+  auto opt = std::make_shared<Options>();
+  cmd->add_option("--dataset", opt->dataset, "dataset folder")->required();
+  cmd->add_option("--format", opt->load.format, "auto, folder, kitti_raw or kitti_odometry")->capture_default_str();
+  cmd->add_option("--frames", opt->frames, "camera frame range a:b (b exclusive)");
+  cmd->add_option("--initial-poses", opt->load.initial_poses, "kitti_odometry: TUM world_from_lidar initial poses");
+  cmd->add_flag("!--no-keyframes", opt->load.select_keyframes, "keep every camera frame in the range");
+  cmd->callback([opt] {
+    if (!opt->frames.empty()) ParseFrameRange(opt->frames, &opt->load);
+    const Dataset d = LoadDataset(opt->dataset, opt->load);
+    double path = 0;
+    for (size_t i = 1; i < d.camera_frames.size(); ++i) {
+      path += TranslationDifference(d.camera_frames[i].world_from_cam, d.camera_frames[i - 1].world_from_cam);
+    }
+    size_t lidar_keyframes = 0;
+    for (const LidarFrame& f : d.lidar_frames) lidar_keyframes += f.keyframe ? 1 : 0;
+    std::cout << "format: " << d.format << "\n"
+              << "camera: " << CameraModelName(d.rig.camera.model_id) << " " << d.rig.camera.width << "x"
+              << d.rig.camera.height << "\n"
+              << "camera frames: " << d.camera_frames.size() << " (path " << path << " m, "
+              << d.camera_frames.back().timestamp - d.camera_frames.front().timestamp << " s)\n"
+              << "lidar frames: " << d.lidar_frames.size() << " (" << lidar_keyframes << " nearest to a camera frame)\n"
+              << "ground truth: " << (d.ground_truth ? "yes" : "no") << "\n";
+    for (const std::string& w : d.warnings) std::cout << "warning: " << w << "\n";
+  });
+}
+
 }  // namespace
 
 int RunCommandLine(int argc, char** argv) {
@@ -49,6 +142,8 @@ int RunCommandLine(int argc, char** argv) {
   app.set_version_flag("--version", kVersion);
   app.require_subcommand(0, 1);
   AddConvertModel(&app);
+  AddSimulate(&app);
+  AddInspect(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,7 @@
 
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/nearest_in_time.h"
 #include "util/text_lines.h"
 
 namespace lvba {
@@ -58,13 +59,7 @@ void WriteTumFile(const std::string& path, const std::vector<TimedPose>& poses) 
 }
 
 size_t NearestPoseIndex(const std::vector<TimedPose>& sorted_poses, double timestamp) {
-  auto it = std::lower_bound(
-      sorted_poses.begin(), sorted_poses.end(), timestamp,
-      [](const TimedPose& pose, double t) { return pose.timestamp < t; });
-  if (it == sorted_poses.end()) return sorted_poses.size() - 1;
-  const size_t i = static_cast<size_t>(it - sorted_poses.begin());
-  if (i == 0) return 0;
-  return (timestamp - sorted_poses[i - 1].timestamp <= it->timestamp - timestamp) ? i - 1 : i;
+  return NearestInTime(sorted_poses, timestamp, [](const TimedPose& p) { return p.timestamp; });
 }
 
 Rigid3d InterpolatePose(const std::vector<TimedPose>& sorted_poses, double timestamp) {

@@ -1,0 +1,136 @@
+#include "dataset/dataset_loader.h"
+
+#include <filesystem>
+
+#include "dataset/folder_format.h"
+#include "dataset/kitti_odometry.h"
+#include "dataset/kitti_raw.h"
+#include "image/image_io.h"
+#include "util/error.h"
+#include "util/nearest_in_time.h"
+#include "util/text_lines.h"
+
+namespace lvba {
+namespace {
+
+namespace fs = std::filesystem;
+
+void ValidateImages(const Dataset& dataset) {
+  for (const CameraFrame& frame : dataset.camera_frames) {
+    const ImageRgb8 image = ReadImageRgb8(frame.image_path);
+    if (static_cast<uint64_t>(image.width) != dataset.rig.camera.width ||
+        static_cast<uint64_t>(image.height) != dataset.rig.camera.height) {
+      throw FormatError(frame.image_path + ": image is " + std::to_string(image.width) + "x" +
+                        std::to_string(image.height) + " but the camera is " +
+                        std::to_string(dataset.rig.camera.width) + "x" + std::to_string(dataset.rig.camera.height));
+    }
+  }
+}
+
+}  // namespace
+
+std::string DatasetLoadOptions::Check() const {
+  const std::vector<std::string> formats = {"auto", "folder", "kitti_raw", "kitti_odometry"};
+  if (std::find(formats.begin(), formats.end(), format) == formats.end()) {
+    return "format must be auto, folder, kitti_raw or kitti_odometry, not '" + format + "'";
+  }
+  if (first_frame < 0) return "the first frame must be >= 0";
+  if (last_frame >= 0 && last_frame <= first_frame) return "the frame range a:b needs b > a";
+  if (!(keyframe_distance >= 0)) return "keyframe_distance must be >= 0";
+  if (!(keyframe_rotation_deg >= 0)) return "keyframe_rotation_deg must be >= 0";
+  return "";
+}
+
+void ParseFrameRange(const std::string& text, DatasetLoadOptions* options) {
+  const size_t colon = text.find(':');
+  const std::string a = colon == std::string::npos ? text : text.substr(0, colon);
+  const std::string b = colon == std::string::npos ? "" : text.substr(colon + 1);
+  long long first = 0, last = -1;
+  if ((!a.empty() && !ParseInt64(a, &first)) || (!b.empty() && !ParseInt64(b, &last))) {
+    throw OptionError("--frames: expected 'a:b' with whole numbers, got '" + text + "'");
+  }
+  if (colon == std::string::npos) last = first + 1;
+  options->first_frame = static_cast<int>(first);
+  options->last_frame = static_cast<int>(last);
+  const std::string problem = options->Check();
+  if (!problem.empty()) throw OptionError("--frames " + text + ": " + problem);
+}
+
+std::string DetectDatasetFormat(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw IoError(dir + ": dataset folder not found");
+  if (fs::exists(dir + "/rig.yaml")) return "folder";
+  if (fs::is_directory(dir + "/oxts")) return "kitti_raw";
+  if (fs::exists(dir + "/calib.txt") && fs::exists(dir + "/times.txt")) return "kitti_odometry";
+  throw IoError(dir + ": unknown dataset layout (looked for rig.yaml, oxts/, or calib.txt + times.txt; "
+                      "pass --format)");
+}
+
+void SelectFrames(const DatasetLoadOptions& options, Dataset* dataset) {
+  std::vector<CameraFrame>& cameras = dataset->camera_frames;
+  const int n = static_cast<int>(cameras.size());
+  const int first = options.first_frame;
+  const int last = options.last_frame < 0 ? n : std::min(options.last_frame, n);
+  if (first >= last) {
+    throw OptionError("--frames " + std::to_string(options.first_frame) + ":" + std::to_string(options.last_frame) +
+                      " selects no frame of the " + std::to_string(n) + " camera frames");
+  }
+  std::vector<size_t> kept;
+  for (int i = first; i < last; ++i) {
+    if (!kept.empty() && options.select_keyframes) {
+      const Rigid3d& a = cameras[kept.back()].world_from_cam;
+      const Rigid3d& b = cameras[i].world_from_cam;
+      if (TranslationDifference(a, b) < options.keyframe_distance &&
+          RotationDifferenceDeg(a.rotation, b.rotation) < options.keyframe_rotation_deg) {
+        continue;
+      }
+    }
+    kept.push_back(static_cast<size_t>(i));
+  }
+  std::optional<GroundTruth>& gt = dataset->ground_truth;
+  std::vector<CameraFrame> new_cameras;
+  std::vector<Rigid3d> new_gt_cams;
+  for (size_t i : kept) {
+    new_cameras.push_back(cameras[i]);
+    if (gt && !gt->world_from_cam.empty()) new_gt_cams.push_back(gt->world_from_cam[i]);
+  }
+  cameras = std::move(new_cameras);
+  if (gt && !gt->world_from_cam.empty()) gt->world_from_cam = std::move(new_gt_cams);
+
+  std::vector<LidarFrame>& lidars = dataset->lidar_frames;
+  auto time_of = [](const LidarFrame& f) { return f.timestamp; };
+  const size_t begin = NearestInTime(lidars, cameras.front().timestamp, time_of);
+  const size_t end = NearestInTime(lidars, cameras.back().timestamp, time_of) + 1;
+  std::vector<bool> is_keyframe(lidars.size(), false);
+  for (const CameraFrame& c : cameras) is_keyframe[NearestInTime(lidars, c.timestamp, time_of)] = true;
+  std::vector<LidarFrame> new_lidars;
+  std::vector<Rigid3d> new_gt_lidars;
+  for (size_t i = begin; i < end; ++i) {
+    LidarFrame f = lidars[i];
+    f.keyframe = is_keyframe[i];
+    new_lidars.push_back(f);
+    if (gt && !gt->world_from_lidar.empty()) new_gt_lidars.push_back(gt->world_from_lidar[i]);
+  }
+  lidars = std::move(new_lidars);
+  if (gt && !gt->world_from_lidar.empty()) gt->world_from_lidar = std::move(new_gt_lidars);
+}
+
+Dataset LoadDataset(const std::string& dir, const DatasetLoadOptions& options) {
+  const std::string problem = options.Check();
+  if (!problem.empty()) throw OptionError(problem);
+  const std::string format = options.format == "auto" ? DetectDatasetFormat(dir) : options.format;
+  Dataset dataset;
+  if (format == "folder") {
+    dataset = ReadFolderDataset(dir);
+  } else if (format == "kitti_raw") {
+    dataset = ReadKittiRaw(dir);
+  } else {
+    dataset = ReadKittiOdometry(dir, options.initial_poses);
+  }
+  if (dataset.lidar_frames.empty()) throw FormatError(dir + ": no LiDAR frames");
+  if (dataset.camera_frames.empty()) throw FormatError(dir + ": no camera frames");
+  SelectFrames(options, &dataset);
+  if (options.validate_images) ValidateImages(dataset);
+  return dataset;
+}
+
+}  // namespace lvba

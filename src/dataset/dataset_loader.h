@@ -1,0 +1,49 @@
+#pragma once
+// One entry point for every input format, plus frame selection:
+//   --frames a:b   camera frames a (inclusive) to b (exclusive), Python-style; empty ends mean
+//                  "from the start" / "to the end".
+//   keyframes      a camera frame is kept when the camera moved >= keyframe_distance metres or
+//                  turned >= keyframe_rotation_deg since the last kept frame. The defaults suit
+//                  10 Hz rigs: a car at 36 km/h (1 m per frame) keeps every frame, a walking
+//                  handheld rig (0.1 m per frame) about every third.
+//   LiDAR frames   all frames whose time lies within the kept camera frames' span (plus the nearest
+//                  one at each end) stay for the LiDAR map; those nearest to a kept camera frame
+//                  are marked as keyframes.
+
+#include <string>
+
+#include "dataset/dataset.h"
+
+namespace lvba {
+
+struct DatasetLoadOptions {
+  // "auto", "folder", "kitti_raw", "kitti_odometry".
+  std::string format = "auto";
+  // KITTI odometry only: TUM world_from_lidar poses replacing the ground truth as initial poses.
+  std::string initial_poses;
+  // Camera frame range [first_frame, last_frame); last_frame < 0 means to the end.
+  int first_frame = 0;
+  int last_frame = -1;
+  bool select_keyframes = true;
+  double keyframe_distance = 0.2;
+  double keyframe_rotation_deg = 2.0;
+  // Decode every kept image once to check it is readable and of the rig's size.
+  bool validate_images = true;
+
+  // Empty when valid, else which option is out of range.
+  std::string Check() const;
+};
+
+// Parses "a:b", "a:", ":b" or "a" (a single frame) into the options' frame range.
+void ParseFrameRange(const std::string& text, DatasetLoadOptions* options);
+
+// "folder" when DIR/rig.yaml exists, "kitti_raw" when DIR/oxts exists, "kitti_odometry" when
+// DIR/calib.txt and DIR/times.txt exist; throws IoError otherwise, saying what was looked for.
+std::string DetectDatasetFormat(const std::string& dir);
+
+Dataset LoadDataset(const std::string& dir, const DatasetLoadOptions& options = {});
+
+// Applies the frame range and keyframe selection (part of LoadDataset; exposed for tests).
+void SelectFrames(const DatasetLoadOptions& options, Dataset* dataset);
+
+}  // namespace lvba

@@ -1,0 +1,142 @@
+#include "dataset/kitti_raw.h"
+
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "dataset/kitti_calib.h"
+#include "geometry/timed_pose.h"
+#include "util/error.h"
+#include "util/file_list.h"
+#include "util/text_lines.h"
+
+namespace lvba {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kEarthRadius = 6378137.0;
+
+std::vector<double> ReadTimestamps(const std::string& path) {
+  TextLineReader reader(path);
+  std::vector<double> times;
+  std::string line;
+  while (reader.NextDataLine(&line)) {
+    times.push_back(ParseKittiTimestamp(line, path + ":" + std::to_string(reader.line_number())));
+    if (times.size() > 1 && !(times.back() > times[times.size() - 2])) {
+      reader.Fail("timestamps must increase strictly");
+    }
+  }
+  return times;
+}
+
+
+void CheckCount(const std::string& what, size_t n, const std::string& other, size_t m) {
+  if (n != m) {
+    throw FormatError(what + " has " + std::to_string(n) + " entries but " + other + " has " + std::to_string(m));
+  }
+}
+
+}  // namespace
+
+double ParseKittiTimestamp(const std::string& text, const std::string& where) {
+  std::tm tm{};
+  std::istringstream in(text);
+  in >> std::get_time(&tm, "%Y-%m-%d %H:%M:%S");
+  std::string fraction;
+  if (in.fail() || in.get() != '.' || !(in >> fraction) || fraction.empty() ||
+      fraction.find_first_not_of("0123456789") != std::string::npos) {
+    throw FormatError(where + ": expected a timestamp 'YYYY-MM-DD HH:MM:SS.fffffffff', found '" + text + "'");
+  }
+  const double seconds = static_cast<double>(timegm(&tm));
+  return seconds + std::stod("0." + fraction);
+}
+
+Rigid3d OxtsToWorldFromImu(double lat, double lon, double alt, double roll, double pitch, double yaw,
+                           double mercator_scale) {
+  const double tx = mercator_scale * lon * M_PI * kEarthRadius / 180.0;
+  const double ty = mercator_scale * kEarthRadius * std::log(std::tan((90.0 + lat) * M_PI / 360.0));
+  const Eigen::Quaterniond rotation = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                      Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                                      Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
+  return Rigid3d(rotation, Eigen::Vector3d(tx, ty, alt));
+}
+
+Dataset ReadKittiRaw(const std::string& drive_dir_in) {
+  const std::string drive_dir = fs::path(drive_dir_in).lexically_normal().string();
+  const std::string calib_dir = fs::path(drive_dir).parent_path().string();
+  Dataset dataset;
+  dataset.root = drive_dir;
+  dataset.format = "kitti_raw";
+
+  const KittiCalibFile cam_to_cam(calib_dir + "/calib_cam_to_cam.txt");
+  const KittiCalibFile velo_to_cam(calib_dir + "/calib_velo_to_cam.txt");
+  const KittiCalibFile imu_to_velo(calib_dir + "/calib_imu_to_velo.txt");
+  const RectifiedProjection p2 = SplitProjection(cam_to_cam.Get("P_rect_02", 12));
+  const std::vector<double> size = cam_to_cam.Get("S_rect_02", 2);
+  Camera& camera = dataset.rig.camera;
+  camera.camera_id = 1;
+  camera.model_id = CameraModelId::kPinhole;
+  camera.width = static_cast<uint64_t>(size[0]);
+  camera.height = static_cast<uint64_t>(size[1]);
+  camera.params = {p2.fx, p2.fy, p2.cx, p2.cy};
+  const std::vector<double> r_rect = cam_to_cam.Get("R_rect_00", 9);
+  Eigen::Matrix4d rect = Eigen::Matrix4d::Identity();
+  rect.topLeftCorner<3, 3>() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r_rect.data());
+  // cam2 (rectified) <- cam0 (rectified) <- cam0 (unrectified) <- velodyne.
+  const Rigid3d cam2_from_cam0rect(Eigen::Quaterniond::Identity(), p2.offset_from_cam0);
+  const Rigid3d cam2_from_velo = cam2_from_cam0rect * Rigid3d::FromMatrix4d(rect) * velo_to_cam.RigidFromRT("R", "T");
+  dataset.rig.lidar_from_cam = cam2_from_velo.Inverse();
+  const Rigid3d imu_from_velo = imu_to_velo.RigidFromRT("R", "T").Inverse();
+
+  // OXTS poses, re-anchored so the first IMU pose is the world origin.
+  const std::vector<double> oxts_times = ReadTimestamps(drive_dir + "/oxts/timestamps.txt");
+  const std::vector<std::string> oxts_files = SortedFilesWithExtension(drive_dir + "/oxts/data", ".txt");
+  CheckCount(drive_dir + "/oxts/timestamps.txt", oxts_times.size(), drive_dir + "/oxts/data", oxts_files.size());
+  std::vector<TimedPose> world_from_imu;
+  double scale = 0;
+  Rigid3d first_from_world;
+  for (size_t i = 0; i < oxts_files.size(); ++i) {
+    TextLineReader reader(oxts_files[i]);
+    std::string line;
+    if (!reader.NextDataLine(&line)) reader.Fail("empty OXTS file");
+    const std::vector<std::string> f = SplitFields(line);
+    if (f.size() != 30) reader.Fail("expected 30 OXTS values, found " + std::to_string(f.size()));
+    double v[6];
+    for (int k = 0; k < 6; ++k) {
+      if (!ParseDouble(f[k], &v[k])) reader.Fail("OXTS value " + std::to_string(k + 1) + " is not a number");
+    }
+    if (i == 0) scale = std::cos(v[0] * M_PI / 180.0);
+    const Rigid3d pose = OxtsToWorldFromImu(v[0], v[1], v[2], v[3], v[4], v[5], scale);
+    if (i == 0) first_from_world = pose.Inverse();
+    world_from_imu.push_back({oxts_times[i], first_from_world * pose});
+  }
+  if (world_from_imu.empty()) throw FormatError(drive_dir + "/oxts/data: no OXTS files");
+
+  const std::vector<double> scan_times = ReadTimestamps(drive_dir + "/velodyne_points/timestamps.txt");
+  const std::vector<std::string> scans = SortedFilesWithExtension(drive_dir + "/velodyne_points/data", ".bin");
+  CheckCount(drive_dir + "/velodyne_points/timestamps.txt", scan_times.size(), drive_dir + "/velodyne_points/data", scans.size());
+  for (size_t i = 0; i < scans.size(); ++i) {
+    if (fs::file_size(scans[i]) == 0) {
+      dataset.warnings.push_back(scans[i] + ": empty scan, LiDAR frame skipped");
+      continue;
+    }
+    dataset.lidar_frames.push_back({scan_times[i], InterpolatePose(world_from_imu, scan_times[i]) * imu_from_velo, scans[i], true});
+  }
+
+  const std::vector<double> image_times = ReadTimestamps(drive_dir + "/image_02/timestamps.txt");
+  const std::vector<std::string> images = SortedFilesWithExtension(drive_dir + "/image_02/data", ".png");
+  CheckCount(drive_dir + "/image_02/timestamps.txt", image_times.size(), drive_dir + "/image_02/data", images.size());
+  for (size_t i = 0; i < images.size(); ++i) {
+    CameraFrame frame;
+    frame.timestamp = image_times[i];
+    frame.name = fs::path(images[i]).filename().string();
+    frame.image_path = images[i];
+    frame.world_from_cam = InterpolatePose(world_from_imu, image_times[i]) * imu_from_velo * dataset.rig.lidar_from_cam;
+    dataset.camera_frames.push_back(frame);
+  }
+  return dataset;
+}
+
+}  // namespace lvba

@@ -1,0 +1,22 @@
+#pragma once
+// KITTI raw drives (".../2011_09_26/2011_09_26_drive_0009_sync", calib files one level up):
+// rectified colour camera 2, Velodyne scans, and OXTS poses as the KITTI devkit computes them
+// (Mercator with the scale of the first latitude, R = Rz(yaw) Ry(pitch) Rx(roll), world = the first
+// IMU pose). These GPS/INS poses are the "front-end" poses LVBA improves.
+
+#include <string>
+
+#include "dataset/dataset.h"
+
+namespace lvba {
+
+Dataset ReadKittiRaw(const std::string& drive_dir);
+
+// The devkit's OXTS -> world_from_imu (before re-anchoring at the first pose). Exposed for tests.
+Rigid3d OxtsToWorldFromImu(double lat, double lon, double alt, double roll, double pitch, double yaw,
+                           double mercator_scale);
+
+// "2011-09-26 13:08:24.969505176" -> seconds since the epoch (UTC), nanoseconds kept.
+double ParseKittiTimestamp(const std::string& text, const std::string& where);
+
+}  // namespace lvba

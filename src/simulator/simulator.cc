@@ -1,0 +1,208 @@
+#include "simulator/simulator.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include "dataset/folder_format.h"
+#include "image/image_io.h"
+#include "lidar/scan_io.h"
+#include "simulator/lidar_model.h"
+#include "simulator/world_builder.h"
+#include "util/atomic_directory.h"
+#include "util/error.h"
+#include "util/progress.h"
+
+namespace lvba {
+namespace {
+
+// Counter-based noise: the value for (seed, stream, index) does not depend on evaluation order,
+// so results are identical for any thread count.
+uint64_t Mix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+double Gaussian(uint64_t seed, uint64_t stream, uint64_t index) {
+  const uint64_t a = Mix64(seed * 0x100000001b3ull ^ Mix64(stream * 0x9e37ull ^ Mix64(index)));
+  const uint64_t b = Mix64(a);
+  const double u1 = ((a >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+  const double u2 = (b >> 11) * (1.0 / 9007199254740992.0);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
+}
+
+// A rigid error of the given size: rotation of `deg` about a random axis, translation of `m` in a
+// random direction (sizes drawn per axis as Gaussians of that sigma when `gaussian`).
+Rigid3d RandomError(std::mt19937* rng, double m, double deg, bool gaussian) {
+  std::normal_distribution<double> n(0, 1);
+  Eigen::Vector3d axis(n(*rng), n(*rng), n(*rng)), dir(n(*rng), n(*rng), n(*rng));
+  double angle = deg * M_PI / 180.0, dist = m;
+  if (gaussian) {
+    // Per-axis sigma: the vector's norm has the given expected size scale.
+    const Eigen::Vector3d r = axis * (angle / std::sqrt(3.0)), t = dir * (m / std::sqrt(3.0));
+    angle = r.norm();
+    return Rigid3d(angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, r / angle)) : Eigen::Quaterniond::Identity(), t);
+  }
+  return Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized())), dist * dir.normalized());
+}
+
+Rigid3d NominalLidarFromCam(const std::string& trajectory) {
+  Eigen::Matrix3d axes;  // columns: camera x (right), y (down), z (forward) in the LiDAR frame
+  axes << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  const double tilt = (trajectory == "street" ? 4.0 : 0.0) * M_PI / 180.0;  // look a bit down the road
+  const Eigen::Quaterniond rotation(axes * Eigen::AngleAxisd(-tilt, Eigen::Vector3d::UnitX()).toRotationMatrix());
+  return Rigid3d(rotation, Eigen::Vector3d(0.12, 0.0, -0.10));
+}
+
+ImageRgb8 Render(const Scene& scene, const Camera& camera, const Rigid3d& world_from_cam, double exposure,
+                 double noise_sigma, uint64_t seed, int frame) {
+  ImageRgb8 image(static_cast<int>(camera.width), static_cast<int>(camera.height));
+  const Eigen::Vector3d origin = world_from_cam.translation;
+  const Eigen::Matrix3d rotation = world_from_cam.rotation.toRotationMatrix();
+  const double offsets[2] = {0.25, 0.75};
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+      for (double oy : offsets) {
+        for (double ox : offsets) {
+          const Eigen::Vector3d ray = rotation * camera.CamFromImg(Eigen::Vector2d(x + ox, y + oy)).normalized();
+          RayHit hit;
+          sum += scene.Intersect(origin, ray, 1e4, &hit) ? hit.radiance : scene.Sky(ray);
+        }
+      }
+      uint8_t* px = image.At(x, y);
+      for (int c = 0; c < 3; ++c) {
+        const uint64_t index = (uint64_t(y) * image.width + x) * 3 + c;
+        const double value = exposure * sum[c] / 4.0 * 255.0 + noise_sigma * Gaussian(seed, 1000 + frame, index);
+        px[c] = static_cast<uint8_t>(std::clamp(std::lround(value), 0l, 255l));
+      }
+    }
+  }
+  return image;
+}
+
+Scan CastScan(const Scene& scene, const std::string& model, const Rigid3d& world_from_lidar, uint64_t seed, int frame) {
+  const std::vector<Eigen::Vector3d> beams = LidarBeamDirections(model, frame);
+  const Eigen::Matrix3d rotation = world_from_lidar.rotation.toRotationMatrix();
+  const double sigma = LidarRangeNoise(model), max_range = LidarMaxRange(model);
+  std::vector<LidarPoint> hits(beams.size());
+  std::vector<char> valid(beams.size(), 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (long i = 0; i < static_cast<long>(beams.size()); ++i) {
+    RayHit hit;
+    if (!scene.Intersect(world_from_lidar.translation, rotation * beams[i], max_range, &hit) || hit.distance < 0.5) continue;
+    const double range = hit.distance + sigma * Gaussian(seed, 2000 + frame, i);
+    const Eigen::Vector3d p = beams[i] * range;
+    const float intensity = 255.0f * (0.3f * hit.radiance[0] + 0.59f * hit.radiance[1] + 0.11f * hit.radiance[2]);
+    hits[i] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), intensity};
+    valid[i] = 1;
+  }
+  Scan scan;
+  for (size_t i = 0; i < beams.size(); ++i) {
+    if (valid[i]) scan.push_back(hits[i]);
+  }
+  return scan;
+}
+
+std::string FrameName(int i, const char* ext) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d%s", i, ext);
+  return name;
+}
+
+}  // namespace
+
+std::string SimulatorOptions::Check() const {
+  if (frames < 2) return "--frames must be >= 2";
+  if (width < 16 || height < 16 || width > 8192 || height > 8192) return "--width/--height must be in [16, 8192]";
+  if (trajectory != "street" && trajectory != "loop") return "--trajectory must be street or loop, not '" + trajectory + "'";
+  if (!IsKnownLidarModel(lidar)) return "--lidar must be spinning32, spinning64 or livox, not '" + lidar + "'";
+  for (double v : {pose_noise_m, pose_noise_deg, lidar_drift_m, lidar_drift_deg, extrinsic_error_m, extrinsic_error_deg}) {
+    if (!(v >= 0)) return "noise and error sizes must be >= 0";
+  }
+  if (!(exposure_min > 0) || !(exposure_max >= exposure_min)) return "--exposure-range LO,HI needs 0 < LO <= HI";
+  if (!(image_noise >= 0)) return "--image-noise must be >= 0";
+  if (!(rate_hz > 0)) return "the frame rate must be positive";
+  if (!(std::abs(time_offset) < 1.0)) return "--time-offset must be below 1 s in magnitude";
+  return "";
+}
+
+SimulationSummary Simulate(const SimulatorOptions& options, const std::string& out_dir) {
+  const std::string problem = options.Check();
+  if (!problem.empty()) throw OptionError(problem);
+  namespace fs = std::filesystem;
+  AtomicDirectory out(out_dir);
+  const std::string root = out.path();
+  fs::create_directories(root + "/lidar/scans");
+  fs::create_directories(root + "/camera/images");
+
+  const double dt = 1.0 / options.rate_hz;
+  const double duration = options.frames * dt;
+  const Trajectory trajectory(options.trajectory, duration, options.seed);
+  const Scene scene = BuildScene(options.trajectory, duration, options.seed);
+  std::mt19937 rng(options.seed);
+
+  Dataset dataset;
+  dataset.format = "folder";
+  Camera& camera = dataset.rig.camera;
+  camera.camera_id = 1;
+  camera.model_id = CameraModelId::kPinhole;
+  camera.width = options.width;
+  camera.height = options.height;
+  const double focal = 0.75 * options.width;
+  camera.params = {focal, focal, 0.5 * options.width, 0.5 * options.height};
+  const Rigid3d lidar_from_cam_true = NominalLidarFromCam(options.trajectory);
+  dataset.rig.lidar_from_cam =
+      lidar_from_cam_true * RandomError(&rng, options.extrinsic_error_m, options.extrinsic_error_deg, false);
+  dataset.ground_truth = GroundTruth();
+  GroundTruth& gt = *dataset.ground_truth;
+
+  // Exposure: log-space random walk, clamped.
+  std::vector<double> exposures(options.frames);
+  std::normal_distribution<double> step(0, 0.06);
+  double log_exposure = std::log(std::clamp(1.0, options.exposure_min, options.exposure_max));
+  for (double& e : exposures) {
+    e = std::exp(log_exposure);
+    log_exposure = std::clamp(log_exposure + step(rng), std::log(options.exposure_min), std::log(options.exposure_max));
+  }
+
+  Rigid3d drift;
+  SimulationSummary summary;
+  Progress progress("simulate", options.frames);
+  for (int i = 0; i < options.frames; ++i) {
+    const double t_lidar = i * dt;
+    const double t_cam = t_lidar + 0.2 * dt;  // the camera fires a little after the LiDAR frame starts
+    const Rigid3d world_from_lidar = trajectory.WorldFromBody(t_lidar);
+    const Rigid3d world_from_cam = trajectory.WorldFromBody(t_cam) * lidar_from_cam_true;
+    if (i > 0) drift = drift * RandomError(&rng, options.lidar_drift_m, options.lidar_drift_deg, true);
+    const Rigid3d pose_error = RandomError(&rng, options.pose_noise_m, options.pose_noise_deg, true);
+
+    const std::string scan_path = root + "/lidar/scans/" + FrameName(i, ".bin");
+    const Scan scan = CastScan(scene, options.lidar, world_from_lidar, options.seed, i);
+    WriteScanBin(scan_path, scan);
+    summary.lidar_points += scan.size();
+    dataset.lidar_frames.push_back({t_lidar, drift * world_from_lidar, scan_path, true});
+    gt.world_from_lidar.push_back(world_from_lidar);
+
+    CameraFrame frame;
+    frame.timestamp = t_cam;
+    frame.name = FrameName(i, ".png");
+    frame.image_path = root + "/camera/images/" + frame.name;
+    frame.world_from_cam =
+        drift * trajectory.WorldFromBody(t_cam + options.time_offset) * dataset.rig.lidar_from_cam * pose_error;
+    WriteImagePng(frame.image_path, Render(scene, camera, world_from_cam, exposures[i], options.image_noise, options.seed, i));
+    dataset.camera_frames.push_back(frame);
+    gt.world_from_cam.push_back(world_from_cam);
+    gt.exposures[frame.name] = exposures[i];
+    ++summary.images;
+    progress.Tick();
+  }
+  WriteFolderDataset(root, dataset);
+  out.Commit();
+  return summary;
+}
+
+}  // namespace lvba
