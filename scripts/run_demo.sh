@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Builds lvba if needed, then runs the demo on the built-in simulated scene.
-# Until the simulator and pipeline land (issues 3-7) the demo is the CLI's help.
+# Until the pipeline lands (issues 4-7) the demo simulates a street recording and shows what the
+# dataset loader sees in it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-./build/lvba --help
+out="${1:-demo_out}"
+./build/lvba simulate --out "$out/dataset" --frames 40
+./build/lvba inspect --dataset "$out/dataset"
+echo "demo: simulated recording in $out/dataset (images in $out/dataset/camera/images)"

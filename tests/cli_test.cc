@@ -45,5 +45,24 @@ TEST(Cli, ConvertModelWritesTheRequestedFormat) {
   EXPECT_EQ(testing::DescribeDifference(rec, ReadModel(dir / "out")), "");
 }
 
+TEST(Cli, SimulateThenInspect) {
+  testing::TempDir dir;
+  const auto sim = testing::RunCommand(kLvba + " simulate --out " + dir / "sim" +
+                                       " --frames 3 --width 64 --height 48 --lidar spinning32 --pose-noise 0.1,1");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  EXPECT_NE(sim.output.find("simulate: 3 images"), std::string::npos) << sim.output;
+  const auto inspect = testing::RunCommand(kLvba + " inspect --dataset " + dir / "sim" + " --no-keyframes");
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.output;
+  EXPECT_NE(inspect.output.find("format: folder"), std::string::npos) << inspect.output;
+  EXPECT_NE(inspect.output.find("camera frames: 3"), std::string::npos) << inspect.output;
+  EXPECT_NE(inspect.output.find("ground truth: yes"), std::string::npos) << inspect.output;
+  const auto bad = testing::RunCommand(kLvba + " simulate --out " + dir / "x" + " --pose-noise 0.1");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("--pose-noise: expected two numbers"), std::string::npos) << bad.output;
+  const auto missing = testing::RunCommand(kLvba + " inspect --dataset " + dir / "nothing");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find("dataset folder not found"), std::string::npos) << missing.output;
+}
+
 }  // namespace
 }  // namespace lvba

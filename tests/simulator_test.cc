@@ -193,5 +193,46 @@ TEST(Simulator, InitialPosesCarryTheRequestedErrors) {
   }
 }
 
+TEST(Simulator, TimeOffsetDelaysInitialCameraPosesAlongTheDrive) {
+  TempDir dir;
+  SimulatorOptions o = SmallOptions();
+  o.frames = 4;
+  o.pose_noise_m = 0, o.pose_noise_deg = 0, o.lidar_drift_m = 0, o.lidar_drift_deg = 0;
+  o.time_offset = 0.03;
+  Simulate(o, dir / "late");
+  DatasetLoadOptions load;
+  load.select_keyframes = false;
+  load.validate_images = false;
+  const Dataset d = LoadDataset(dir / "late", load);
+  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
+    // The street car drives at 5 m/s: 30 ms late is 15 cm ahead, mostly along the drive (+x).
+    const Eigen::Vector3d ahead = d.camera_frames[i].world_from_cam.translation - d.ground_truth->world_from_cam[i].translation;
+    EXPECT_NEAR(ahead.norm(), 0.15, 0.01) << i;
+    EXPECT_GT(ahead.x(), 0.14) << i;
+  }
+}
+
+TEST(Simulator, LoopReturnsToItsStart) {
+  TempDir dir;
+  SimulatorOptions o = SmallOptions();
+  o.frames = 30;
+  o.width = 64, o.height = 48;
+  o.trajectory = "loop";
+  o.lidar = "livox";
+  Simulate(o, dir / "loop");
+  DatasetLoadOptions load;
+  load.select_keyframes = false;
+  load.validate_images = false;
+  const Dataset d = LoadDataset(dir / "loop", load);
+  const auto& gt = d.ground_truth->world_from_cam;
+  double farthest = 0;
+  for (const Rigid3d& p : gt) farthest = std::max(farthest, TranslationDifference(p, gt.front()));
+  EXPECT_GT(farthest, 15.0);  // it goes around the block...
+  double closest_late = 1e9;  // ...and comes back: a late frame sees the start again
+  for (size_t i = gt.size() - 4; i < gt.size(); ++i) closest_late = std::min(closest_late, TranslationDifference(gt[i], gt.front()));
+  EXPECT_LT(closest_late, 2.0);
+  EXPECT_GT(ReadScan(d.lidar_frames[0].scan_path).points.size(), 10000u);  // livox: 24k beams forward
+}
+
 }  // namespace
 }  // namespace lvba
