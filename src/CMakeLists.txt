@@ -42,8 +42,20 @@ add_library(lvba_simulator
 )
 target_link_libraries(lvba_simulator PUBLIC lvba_core PRIVATE lvba_dataset lvba_lidar lvba_image OpenMP::OpenMP_CXX)
 
+# The paper's colorize-and-render evaluation, pose and exposure metrics.
+add_library(lvba_evaluation
+  evaluation/eval_dump.cc
+  evaluation/evaluator.cc
+  evaluation/image_metrics.cc
+  evaluation/map_renderer.cc
+  evaluation/pose_metrics.cc
+  evaluation/radiance_map.cc
+)
+target_link_libraries(lvba_evaluation PUBLIC lvba_core lvba_dataset PRIVATE lvba_lidar lvba_image
+                      nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+
 # The command-line front end; main.cc only dispatches.
 add_library(lvba_cli
   cli/commands.cc
 )
-target_link_libraries(lvba_cli PUBLIC lvba_core lvba_colmap_io lvba_dataset lvba_simulator CLI11::CLI11)
+target_link_libraries(lvba_cli PUBLIC lvba_core lvba_colmap_io lvba_dataset lvba_simulator lvba_evaluation CLI11::CLI11)

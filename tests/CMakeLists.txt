@@ -15,7 +15,8 @@ target_link_libraries(lvba_test_support PUBLIC lvba_core)
 function(lvba_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE lvba_test_support lvba_colmap_io lvba_dataset lvba_lidar
-                        lvba_image lvba_simulator SQLite::SQLite3 GTest::gtest_main)
+                        lvba_image lvba_simulator lvba_evaluation nlohmann_json::nlohmann_json SQLite::SQLite3
+                        GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -28,6 +29,8 @@ add_dependencies(cli_tests lvba)
 lvba_add_test(dataset_tests dataset_test.cc kitti_odometry_test.cc)
 lvba_add_test(simulator_tests simulator_test.cc)
 lvba_add_test(kitti_raw_tests kitti_raw_test.cc)
+lvba_add_test(kitti_eval_tests kitti_eval_test.cc)
+lvba_add_test(evaluation_tests evaluation_test.cc image_metrics_test.cc)
 # PCL's writers are the reference for our PCD/PLY readers (PCL only in this test).
 lvba_add_test(point_cloud_format_tests point_cloud_formats_test.cc)
 target_link_libraries(point_cloud_format_tests PRIVATE ${PCL_LIBRARIES})

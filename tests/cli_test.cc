@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "colmap_io/model_io.h"
 #include "support/random_reconstruction.h"
@@ -62,6 +63,23 @@ TEST(Cli, SimulateThenInspect) {
   const auto missing = testing::RunCommand(kLvba + " inspect --dataset " + dir / "nothing");
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.output.find("dataset folder not found"), std::string::npos) << missing.output;
+}
+
+TEST(Cli, EvalWritesReportAndDump) {
+  testing::TempDir dir;
+  ASSERT_EQ(testing::RunCommand(kLvba + " simulate --out " + dir / "sim" + " --frames 3 --width 80 --height 60").exit_code, 0);
+  const auto eval = testing::RunCommand(kLvba + " eval --dataset " + dir / "sim" + " --no-keyframes --out " + dir / "eval" +
+                                        " --dump " + dir / "dump");
+  ASSERT_EQ(eval.exit_code, 0) << eval.output;
+  EXPECT_NE(eval.output.find("eval: 3 images, PSNR"), std::string::npos) << eval.output;
+  EXPECT_NE(eval.output.find("camera error (aligned)"), std::string::npos) << eval.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "eval/report.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "dump/map_rgb.ply"));
+  std::ofstream(dir / "exposures.txt") << "000000.png 1.0\n";
+  const auto missing = testing::RunCommand(kLvba + " eval --dataset " + dir / "sim" + " --no-keyframes --out " + dir / "e2" +
+                                           " --exposures " + dir / "exposures.txt");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find("no exposure for image 000001.png"), std::string::npos) << missing.output;
 }
 
 }  // namespace

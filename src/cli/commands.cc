@@ -2,12 +2,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
 
 #include "colmap_io/model_io.h"
 #include "dataset/dataset_loader.h"
+#include "evaluation/evaluator.h"
 #include "simulator/simulator.h"
 #include "util/error.h"
 #include "util/progress.h"
@@ -101,21 +104,29 @@ void AddSimulate(CLI::App* app) {
   });
 }
 
+// The dataset options every command that reads a dataset shares.
+struct DatasetArgs {
+  std::string dir, frames;
+  DatasetLoadOptions load;
+};
+void AddDatasetOptions(CLI::App* cmd, DatasetArgs* args) {
+  cmd->add_option("--dataset", args->dir, "dataset folder")->required();
+  cmd->add_option("--format", args->load.format, "auto, folder, kitti_raw or kitti_odometry")->capture_default_str();
+  cmd->add_option("--frames", args->frames, "camera frame range a:b (b exclusive)");
+  cmd->add_option("--initial-poses", args->load.initial_poses, "kitti_odometry: TUM world_from_lidar initial poses");
+  cmd->add_flag("!--no-keyframes", args->load.select_keyframes, "keep every camera frame in the range");
+}
+Dataset LoadFromArgs(DatasetArgs* args) {
+  if (!args->frames.empty()) ParseFrameRange(args->frames, &args->load);
+  return LoadDataset(args->dir, args->load);
+}
+
 void AddInspect(CLI::App* app) {
   auto* cmd = app->add_subcommand("inspect", "Load a dataset (any format) and print what was found");
-  struct Options {
-    std::string dataset, frames;
-    DatasetLoadOptions load;
-  };
-  auto opt = std::make_shared<Options>();
-  cmd->add_option("--dataset", opt->dataset, "dataset folder")->required();
-  cmd->add_option("--format", opt->load.format, "auto, folder, kitti_raw or kitti_odometry")->capture_default_str();
-  cmd->add_option("--frames", opt->frames, "camera frame range a:b (b exclusive)");
-  cmd->add_option("--initial-poses", opt->load.initial_poses, "kitti_odometry: TUM world_from_lidar initial poses");
-  cmd->add_flag("!--no-keyframes", opt->load.select_keyframes, "keep every camera frame in the range");
+  auto opt = std::make_shared<DatasetArgs>();
+  AddDatasetOptions(cmd, opt.get());
   cmd->callback([opt] {
-    if (!opt->frames.empty()) ParseFrameRange(opt->frames, &opt->load);
-    const Dataset d = LoadDataset(opt->dataset, opt->load);
+    const Dataset d = LoadFromArgs(opt.get());
     double path = 0;
     for (size_t i = 1; i < d.camera_frames.size(); ++i) {
       path += TranslationDifference(d.camera_frames[i].world_from_cam, d.camera_frames[i - 1].world_from_cam);
@@ -133,6 +144,45 @@ void AddInspect(CLI::App* app) {
   });
 }
 
+void AddEval(CLI::App* app) {
+  auto* cmd = app->add_subcommand("eval",
+                                  "Colourise the LiDAR map from camera poses, render it into every image and report "
+                                  "PSNR/SSIM/coverage (and pose/exposure errors with ground truth)");
+  struct Options {
+    DatasetArgs data;
+    std::string model, exposures, lidar_poses, out, dump;
+    EvaluationOptions eval;
+  };
+  auto opt = std::make_shared<Options>();
+  AddDatasetOptions(cmd, &opt->data);
+  cmd->add_option("--model", opt->model, "COLMAP sparse model whose poses (matched by image name) are judged");
+  cmd->add_option("--exposures", opt->exposures, "'name eps' file of relative exposures (default: model's, else 1)");
+  cmd->add_option("--lidar-poses", opt->lidar_poses, "TUM world_from_lidar poses placing the scans (default: dataset's)");
+  cmd->add_option("--out", opt->out, "output folder for report.json")->required();
+  cmd->add_option("--dump", opt->dump, "folder for comparison PNGs, psnr_per_frame.svg and map_rgb.ply");
+  cmd->add_option("--voxel-size", opt->eval.map.voxel_size, "radiance map voxel size (m)")->capture_default_str();
+  cmd->add_option("--max-splat", opt->eval.render.max_splat_half_size, "largest splat half-size (pixels)")
+      ->capture_default_str();
+  cmd->callback([opt] {
+    const Dataset dataset = LoadFromArgs(&opt->data);
+    EvaluationInput input = InputFromDataset(dataset);
+    if (!opt->model.empty()) ApplyModel(ReadModel(opt->model), opt->model, &input);
+    if (!opt->exposures.empty()) ApplyExposures(ReadExposuresFile(opt->exposures), opt->exposures, &input);
+    if (!opt->lidar_poses.empty()) ApplyLidarPoses(opt->lidar_poses, &input);
+    opt->eval.render.voxel_size = opt->eval.map.voxel_size;
+    opt->eval.dump_dir = opt->dump;
+    const EvaluationResult result = Evaluate(input, opt->eval);
+    std::filesystem::create_directories(opt->out);
+    WriteEvaluationReport(opt->out + "/report.json", result);
+    std::printf("eval: %zu images, PSNR %.3f dB, SSIM %.4f, coverage %.3f, %zu map points -> %s/report.json\n",
+                result.images.size(), result.psnr, result.ssim, result.coverage, result.map_points, opt->out.c_str());
+    if (result.pose_errors) {
+      std::printf("eval: camera error (aligned) median %.4f m / %.4f deg\n", result.pose_errors->translation_aligned.median,
+                  result.pose_errors->rotation_aligned_deg.median);
+    }
+  });
+}
+
 }  // namespace
 
 int RunCommandLine(int argc, char** argv) {
@@ -144,6 +194,7 @@ int RunCommandLine(int argc, char** argv) {
   AddConvertModel(&app);
   AddSimulate(&app);
   AddInspect(&app);
+  AddEval(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

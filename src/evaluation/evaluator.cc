@@ -1,0 +1,193 @@
+#include "evaluation/evaluator.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "evaluation/eval_dump.h"
+#include "evaluation/image_metrics.h"
+#include "geometry/timed_pose.h"
+#include "image/image_io.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "util/progress.h"
+
+namespace lvba {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json StatsJson(const ErrorStats& s) {
+  return {{"median", Number(s.median)}, {"mean", Number(s.mean)}, {"max", Number(s.max)}};
+}
+
+nlohmann::json SummaryObject(const EvaluationResult& r) {
+  return {{"psnr", Number(r.psnr)}, {"ssim", Number(r.ssim)}, {"coverage", Number(r.coverage)},
+          {"n_images", r.images.size()}};
+}
+
+}  // namespace
+
+std::string EvaluationOptions::Check() const {
+  for (const std::string& problem : {map.Check(), render.Check()}) {
+    if (!problem.empty()) return problem;
+  }
+  if (std::abs(map.voxel_size - render.voxel_size) > 1e-12) return "map and render voxel sizes must agree";
+  return "";
+}
+
+EvaluationInput InputFromDataset(const Dataset& dataset) {
+  EvaluationInput input;
+  input.dataset = &dataset;
+  input.camera = dataset.rig.camera;
+  for (const CameraFrame& f : dataset.camera_frames) input.world_from_cam.push_back(f.world_from_cam);
+  input.exposures.assign(dataset.camera_frames.size(), 1.0);
+  input.evaluated.assign(dataset.camera_frames.size(), true);
+  for (const LidarFrame& f : dataset.lidar_frames) input.world_from_lidar.push_back(f.world_from_lidar);
+  return input;
+}
+
+void ApplyModel(const Reconstruction& model, const std::string& model_dir, EvaluationInput* input) {
+  const Dataset& d = *input->dataset;
+  size_t matched = 0;
+  const Camera* camera = nullptr;
+  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
+    const Image* image = model.FindImageWithName(d.camera_frames[i].name);
+    input->evaluated[i] = image != nullptr;
+    if (image == nullptr) continue;
+    input->world_from_cam[i] = image->cam_from_world.Inverse();
+    input->exposures[i] = image->exposure;
+    camera = &model.GetCamera(image->camera_id);
+    ++matched;
+  }
+  if (matched == 0) {
+    throw FormatError(model_dir + ": none of the model's " + std::to_string(model.Images().size()) +
+                      " image names matches an image of the dataset (e.g. '" +
+                      (model.Images().empty() ? std::string("") : model.Images().begin()->second.name) + "' vs '" +
+                      d.camera_frames.front().name + "')");
+  }
+  if (camera->width != d.rig.camera.width || camera->height != d.rig.camera.height) {
+    throw FormatError(model_dir + ": image size mismatch: the model's camera is " + std::to_string(camera->width) +
+                      "x" + std::to_string(camera->height) + " but the dataset's images are " +
+                      std::to_string(d.rig.camera.width) + "x" + std::to_string(d.rig.camera.height));
+  }
+  input->camera = *camera;
+}
+
+void ApplyExposures(const std::map<std::string, double>& exposures, const std::string& path, EvaluationInput* input) {
+  const Dataset& d = *input->dataset;
+  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
+    if (!input->evaluated[i]) continue;
+    auto it = exposures.find(d.camera_frames[i].name);
+    if (it == exposures.end()) throw FormatError(path + ": no exposure for image " + d.camera_frames[i].name);
+    input->exposures[i] = it->second;
+  }
+}
+
+void ApplyLidarPoses(const std::string& tum_path, EvaluationInput* input) {
+  const std::vector<TimedPose> poses = ReadTumFile(tum_path);
+  if (poses.empty()) throw FormatError(tum_path + ": no poses");
+  const Dataset& d = *input->dataset;
+  for (size_t i = 0; i < d.lidar_frames.size(); ++i) {
+    const TimedPose& p = poses[NearestPoseIndex(poses, d.lidar_frames[i].timestamp)];
+    if (std::abs(p.timestamp - d.lidar_frames[i].timestamp) > 1e-3) {
+      throw FormatError(tum_path + ": no pose within 1 ms of LiDAR frame " + std::to_string(i) + " (t=" +
+                        std::to_string(d.lidar_frames[i].timestamp) + ")");
+    }
+    input->world_from_lidar[i] = p.world_from_sensor;
+  }
+}
+
+EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions& options) {
+  const std::string problem = options.Check();
+  if (!problem.empty()) throw OptionError(problem);
+  const Dataset& d = *input.dataset;
+  EvaluationResult result;
+  auto start = std::chrono::steady_clock::now();
+  const RadianceMap map =
+      BuildRadianceMap(d, input.world_from_lidar, input.world_from_cam, input.exposures, input.evaluated, options.map);
+  result.map_points = map.Size();
+  result.colourise_seconds = Seconds(start);
+
+  start = std::chrono::steady_clock::now();
+  std::vector<size_t> frames;
+  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
+    if (input.evaluated[i]) frames.push_back(i);
+  }
+  result.images.resize(frames.size());
+  if (!options.dump_dir.empty()) std::filesystem::create_directories(options.dump_dir);
+  Progress progress("eval: render and compare", frames.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long k = 0; k < static_cast<long>(frames.size()); ++k) {
+    const size_t i = frames[k];
+    const ImageRgb8 raw = ReadImageRgb8(d.camera_frames[i].image_path);
+    const RenderedImage rendered =
+        RenderRadianceMap(map, input.camera, input.world_from_cam[i].Inverse(), input.exposures[i], options.render);
+    ImageEvaluation& e = result.images[k];
+    e.name = d.camera_frames[i].name;
+    e.coverage = rendered.Coverage();
+    e.psnr = MaskedPsnr(rendered.image, raw, rendered.valid);
+    e.ssim = MaskedSsim(rendered.image, raw, rendered.valid);
+    if (!options.dump_dir.empty()) WriteComparisonPng(options.dump_dir, e.name, rendered, raw);
+    progress.Tick();
+  }
+  result.render_seconds = Seconds(start);
+  size_t counted = 0;
+  for (const ImageEvaluation& e : result.images) {
+    if (!(e.coverage > 0) || !std::isfinite(e.psnr)) continue;
+    result.psnr += e.psnr, result.ssim += e.ssim, result.coverage += e.coverage;
+    ++counted;
+  }
+  if (counted > 0) result.psnr /= counted, result.ssim /= counted, result.coverage /= counted;
+
+  if (d.ground_truth && d.ground_truth->world_from_cam.size() == d.camera_frames.size()) {
+    std::vector<Rigid3d> est, gt;
+    for (size_t i : frames) est.push_back(input.world_from_cam[i]), gt.push_back(d.ground_truth->world_from_cam[i]);
+    result.pose_errors = ComputePoseErrors(est, gt);
+  }
+  if (d.ground_truth && !d.ground_truth->exposures.empty()) {
+    std::vector<double> est, gt;
+    for (size_t i : frames) {
+      auto it = d.ground_truth->exposures.find(d.camera_frames[i].name);
+      if (it == d.ground_truth->exposures.end()) continue;
+      est.push_back(input.exposures[i]), gt.push_back(it->second);
+    }
+    if (!est.empty()) result.exposure_errors = ComputeExposureErrors(est, gt);
+  }
+  if (!options.dump_dir.empty()) {
+    WritePsnrPlotSvg(options.dump_dir + "/psnr_per_frame.svg", result.images);
+    WriteRadianceMapPly(options.dump_dir + "/map_rgb.ply", map);
+  }
+  return result;
+}
+
+std::string EvaluationSummaryJson(const EvaluationResult& result) { return SummaryObject(result).dump(); }
+
+void WriteEvaluationReport(const std::string& path, const EvaluationResult& r) {
+  nlohmann::json j;
+  j["summary"] = SummaryObject(r);
+  nlohmann::json images = nlohmann::json::array();
+  for (const ImageEvaluation& e : r.images) {
+    images.push_back({{"name", e.name}, {"psnr", Number(e.psnr)}, {"ssim", Number(e.ssim)}, {"coverage", Number(e.coverage)}});
+  }
+  j["images"] = images;
+  j["map"] = {{"points", r.map_points}};
+  if (r.pose_errors) {
+    const PoseErrors& p = *r.pose_errors;
+    j["pose_errors"] = {{"translation_m", {{"raw", StatsJson(p.translation_raw)}, {"aligned", StatsJson(p.translation_aligned)}}},
+                        {"rotation_deg", {{"raw", StatsJson(p.rotation_raw_deg)}, {"aligned", StatsJson(p.rotation_aligned_deg)}}}};
+  }
+  if (r.exposure_errors) j["exposure_errors"] = StatsJson(*r.exposure_errors);
+  j["timings"] = {{"colourise_s", r.colourise_seconds}, {"render_s", r.render_seconds}};
+  AtomicFile file(path, false);
+  file.stream() << j.dump(2) << "\n";
+  file.Commit();
+}
+
+}  // namespace lvba

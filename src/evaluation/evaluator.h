@@ -1,0 +1,69 @@
+#pragma once
+// `lvba eval`: colourise a radiance map from the poses being judged, render it into every evaluated
+// image, compare with the real images (PSNR, SSIM, coverage), and, with ground truth, report pose
+// and exposure errors. Poses come from the dataset or from a COLMAP model (matched by image name);
+// exposures from the model's exposures.txt, an exposures file, or 1.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dataset/dataset.h"
+#include "evaluation/map_renderer.h"
+#include "evaluation/pose_metrics.h"
+#include "evaluation/radiance_map.h"
+#include "scene/reconstruction.h"
+
+namespace lvba {
+
+struct EvaluationInput {
+  const Dataset* dataset = nullptr;
+  Camera camera;                          // intrinsics to render with
+  std::vector<Rigid3d> world_from_cam;    // per dataset camera frame
+  std::vector<double> exposures;          // per dataset camera frame
+  std::vector<bool> evaluated;            // camera frames to evaluate (and colour the map)
+  std::vector<Rigid3d> world_from_lidar;  // per dataset LiDAR frame
+};
+
+// The dataset's own poses, exposure 1, every camera frame evaluated.
+EvaluationInput InputFromDataset(const Dataset& dataset);
+// Poses (and exposures, and intrinsics) from a model; only the dataset images it contains are
+// evaluated. Throws FormatError when no name matches or the model camera's size differs.
+void ApplyModel(const Reconstruction& model, const std::string& model_dir, EvaluationInput* input);
+// "name eps" entries; every evaluated image needs one. Throws FormatError naming the file and image.
+void ApplyExposures(const std::map<std::string, double>& exposures, const std::string& path, EvaluationInput* input);
+// LiDAR poses from a TUM file, matched to LiDAR frames by timestamp (within 1 ms).
+void ApplyLidarPoses(const std::string& tum_path, EvaluationInput* input);
+
+struct EvaluationOptions {
+  RadianceMapOptions map;
+  RenderOptions render;
+  // When set, per-image "rendered | raw | |error| x4" PNGs, psnr_per_frame.svg and map_rgb.ply go here.
+  std::string dump_dir;
+  std::string Check() const;
+};
+
+struct ImageEvaluation {
+  std::string name;
+  double psnr = 0, ssim = 0, coverage = 0;
+};
+
+struct EvaluationResult {
+  std::vector<ImageEvaluation> images;
+  double psnr = 0, ssim = 0, coverage = 0;  // means over images with any coverage
+  size_t map_points = 0;
+  std::optional<PoseErrors> pose_errors;
+  std::optional<ErrorStats> exposure_errors;
+  double colourise_seconds = 0, render_seconds = 0;
+};
+
+EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions& options);
+
+// report.json: {"summary": {psnr, ssim, coverage, n_images}, "images": [...], "map": {...},
+// "pose_errors": {...}, "exposure_errors": {...}, "timings": {...}}. Non-finite numbers are null.
+void WriteEvaluationReport(const std::string& path, const EvaluationResult& result);
+// The "summary" object alone, as JSON text (run reports embed it).
+std::string EvaluationSummaryJson(const EvaluationResult& result);
+
+}  // namespace lvba

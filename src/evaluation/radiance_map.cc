@@ -1,0 +1,99 @@
+#include "evaluation/radiance_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "image/image_io.h"
+#include "lidar/scan_io.h"
+#include "util/nearest_in_time.h"
+#include "util/progress.h"
+
+namespace lvba {
+namespace {
+
+struct VoxelKey {
+  int64_t x, y, z;
+  bool operator==(const VoxelKey& o) const { return x == o.x && y == o.y && z == o.z; }
+  bool operator<(const VoxelKey& o) const { return std::tie(x, y, z) < std::tie(o.x, o.y, o.z); }
+};
+struct VoxelKeyHash {
+  size_t operator()(const VoxelKey& k) const {
+    return static_cast<size_t>(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+  }
+};
+struct ColouredPoint {
+  VoxelKey key;
+  Eigen::Vector3d xyz;
+  Eigen::Vector3d radiance;
+};
+
+}  // namespace
+
+std::string RadianceMapOptions::Check() const {
+  if (!(voxel_size > 0)) return "voxel_size must be positive";
+  if (!(min_depth >= 0)) return "min_depth must be >= 0";
+  return "";
+}
+
+RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>& world_from_lidar,
+                             const std::vector<Rigid3d>& world_from_cam, const std::vector<double>& exposures,
+                             const std::vector<bool>& use_camera, const RadianceMapOptions& options) {
+  std::vector<size_t> cameras;  // evaluated camera frames, in time order
+  for (size_t i = 0; i < dataset.camera_frames.size(); ++i) {
+    if (use_camera[i]) cameras.push_back(i);
+  }
+  const Camera& camera = dataset.rig.camera;
+  const int n = static_cast<int>(dataset.lidar_frames.size());
+  std::vector<std::vector<ColouredPoint>> per_scan(n);
+  Progress progress("eval: colourise scans", n);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int s = 0; s < n; ++s) {
+    const LidarFrame& frame = dataset.lidar_frames[s];
+    const size_t c = cameras[NearestInTime(cameras, frame.timestamp,
+                                           [&](size_t i) { return dataset.camera_frames[i].timestamp; })];
+    const ImageRgb8 image = ReadImageRgb8(dataset.camera_frames[c].image_path);
+    const Rigid3d cam_from_lidar = world_from_cam[c].Inverse() * world_from_lidar[s];
+    const Scan scan = ReadScan(frame.scan_path).points;
+    std::vector<ColouredPoint>& out = per_scan[s];
+    for (const LidarPoint& p : scan) {
+      const Eigen::Vector3d pc = cam_from_lidar * p.Position();
+      if (pc.z() < options.min_depth) continue;
+      const Eigen::Vector2d px = camera.ImgFromCam(pc);
+      Eigen::Vector3f rgb;
+      if (!SampleBilinear(image, px.x(), px.y(), &rgb)) continue;
+      const Eigen::Vector3d world = world_from_lidar[s] * p.Position();
+      const VoxelKey key{static_cast<int64_t>(std::floor(world.x() / options.voxel_size)),
+                         static_cast<int64_t>(std::floor(world.y() / options.voxel_size)),
+                         static_cast<int64_t>(std::floor(world.z() / options.voxel_size))};
+      out.push_back({key, world, rgb.cast<double>() / exposures[c]});
+    }
+    progress.Tick();
+  }
+  // Merge in scan order so sums, and so the map, do not depend on the thread schedule.
+  struct Accumulator {
+    Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), radiance = Eigen::Vector3d::Zero();
+    int count = 0;
+  };
+  std::unordered_map<VoxelKey, Accumulator, VoxelKeyHash> voxels;
+  for (const auto& points : per_scan) {
+    for (const ColouredPoint& p : points) {
+      Accumulator& a = voxels[p.key];
+      a.xyz += p.xyz;
+      a.radiance += p.radiance;
+      ++a.count;
+    }
+  }
+  std::vector<std::pair<VoxelKey, Accumulator>> sorted(voxels.begin(), voxels.end());
+  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  RadianceMap map;
+  map.xyz.reserve(sorted.size());
+  map.radiance.reserve(sorted.size());
+  for (const auto& [key, a] : sorted) {
+    map.xyz.push_back((a.xyz / a.count).cast<float>());
+    map.radiance.push_back((a.radiance / a.count).cast<float>());
+  }
+  return map;
+}
+
+}  // namespace lvba

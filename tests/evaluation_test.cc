@@ -1,0 +1,208 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "colmap_io/model_io.h"
+#include "dataset/dataset_loader.h"
+#include "evaluation/evaluator.h"
+#include "lidar/scan_io.h"
+#include "simulator/simulator.h"
+#include "support/temp_dir.h"
+#include "util/error.h"
+
+namespace lvba {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+// Exact LiDAR poses, exposures varying over [0.6, 1.4]: the camera poses and exposures handed to
+// the evaluator are the only thing that changes between runs.
+class Evaluation : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    SimulatorOptions o;
+    o.frames = 10;
+    o.width = 320;
+    o.height = 240;
+    o.lidar = "spinning32";
+    o.pose_noise_m = 0, o.pose_noise_deg = 0, o.lidar_drift_m = 0, o.lidar_drift_deg = 0;
+    o.exposure_min = 0.6, o.exposure_max = 1.4;
+    o.seed = 5;
+    Simulate(o, *dir_ / "sim");
+    DatasetLoadOptions load;
+    load.select_keyframes = false;
+    dataset_ = new Dataset(LoadDataset(*dir_ / "sim", load));
+  }
+  static void TearDownTestSuite() {
+    delete dataset_;
+    delete dir_;
+  }
+  // Ground-truth camera poses and exposures.
+  static EvaluationInput Truth() {
+    EvaluationInput input = InputFromDataset(*dataset_);
+    input.world_from_cam = dataset_->ground_truth->world_from_cam;
+    for (size_t i = 0; i < dataset_->camera_frames.size(); ++i) {
+      input.exposures[i] = dataset_->ground_truth->exposures.at(dataset_->camera_frames[i].name);
+    }
+    return input;
+  }
+  static EvaluationResult Run(const EvaluationInput& input) { return Evaluate(input, EvaluationOptions()); }
+  static TempDir* dir_;
+  static Dataset* dataset_;
+};
+TempDir* Evaluation::dir_ = nullptr;
+Dataset* Evaluation::dataset_ = nullptr;
+
+TEST_F(Evaluation, GroundTruthGivesHighPsnrAndZeroErrors) {
+  const EvaluationResult r = Run(Truth());
+  EXPECT_EQ(r.images.size(), 10u);
+  EXPECT_GT(r.psnr, 26.0);
+  EXPECT_GT(r.ssim, 0.5);
+  EXPECT_GT(r.coverage, 0.3);
+  EXPECT_GT(r.map_points, 20000u);
+  ASSERT_TRUE(r.pose_errors.has_value());
+  EXPECT_LT(r.pose_errors->translation_raw.max, 1e-12);
+  ASSERT_TRUE(r.exposure_errors.has_value());
+  EXPECT_LT(r.exposure_errors->max, 1e-12);
+}
+
+TEST_F(Evaluation, PsnrFallsMonotonicallyWithPoseNoise) {
+  double previous_psnr = Run(Truth()).psnr, previous_ssim = 1.0;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0, 1);
+  for (double size : {0.01, 0.05, 0.20}) {
+    EvaluationInput input = Truth();
+    for (Rigid3d& p : input.world_from_cam) {
+      // size metres of translation and size * 10 degrees of rotation, random directions.
+      const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+      const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+      p = p * Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(size * 10 * M_PI / 180, axis)), size * dir);
+    }
+    const EvaluationResult r = Run(input);
+    // Measured: 28.58 (truth), 28.54, 26.79, 23.48 dB. Below a pixel (1 cm at 320x240) the
+    // metric hardly moves; from 5 cm on it drops by dBs.
+    EXPECT_LT(r.psnr, previous_psnr - (size > 0.02 ? 1.0 : 0.0)) << size;
+    EXPECT_LT(r.ssim, previous_ssim) << size;
+    EXPECT_NEAR(r.pose_errors->translation_raw.median, size, 1e-9);
+    previous_psnr = r.psnr, previous_ssim = r.ssim;
+  }
+}
+
+TEST_F(Evaluation, RightExposuresCorrectBrightnessWrongOnesCost) {
+  const EvaluationResult right = Run(Truth());
+  EvaluationInput ones = Truth();
+  std::fill(ones.exposures.begin(), ones.exposures.end(), 1.0);
+  const EvaluationResult wrong = Run(ones);
+  EXPECT_GT(right.psnr, wrong.psnr + 1.0);
+  EXPECT_GT(wrong.exposure_errors->max, 0.1);
+  // A common scale on every exposure changes nothing: only relative exposure is observable.
+  EvaluationInput scaled = Truth();
+  for (double& e : scaled.exposures) e *= 1.7;
+  EXPECT_NEAR(Run(scaled).psnr, right.psnr, 0.05);
+  EXPECT_LT(Run(scaled).exposure_errors->max, 1e-12);
+}
+
+TEST_F(Evaluation, AlignedErrorsRemoveACommonOffset) {
+  EvaluationInput input = Truth();
+  const Rigid3d offset(Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(0.1, 0, 0));
+  for (Rigid3d& p : input.world_from_cam) p = offset * p;
+  const PoseErrors e = ComputePoseErrors(input.world_from_cam, dataset_->ground_truth->world_from_cam);
+  EXPECT_GT(e.translation_raw.median, 0.09);
+  EXPECT_LT(e.translation_aligned.max, 1e-9);
+  EXPECT_LT(e.rotation_aligned_deg.max, 1e-6);
+  EXPECT_NEAR(e.rotation_raw_deg.median, 0.01 * 180 / M_PI, 1e-9);
+}
+
+TEST_F(Evaluation, DeterministicAndReportHasStableKeys) {
+  const EvaluationResult a = Run(Truth()), b = Run(Truth());
+  EXPECT_EQ(a.psnr, b.psnr);
+  EXPECT_EQ(a.ssim, b.ssim);
+  EXPECT_EQ(a.map_points, b.map_points);
+  TempDir dir;
+  WriteEvaluationReport(dir / "report.json", a);
+  std::ifstream f(dir / "report.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  for (const char* key : {"psnr", "ssim", "coverage", "n_images"}) EXPECT_TRUE(j["summary"].contains(key)) << key;
+  EXPECT_EQ(j["summary"]["n_images"], 10);
+  EXPECT_DOUBLE_EQ(j["summary"]["psnr"].get<double>(), a.psnr);
+  EXPECT_EQ(j["images"].size(), 10u);
+  EXPECT_TRUE(j.contains("pose_errors"));
+}
+
+TEST_F(Evaluation, ModelPosesAreMatchedByNameAndBadInputIsNamed) {
+  // A COLMAP model holding the true poses of frames 2..7 under their names, ids in another order.
+  Reconstruction model;
+  Camera camera = dataset_->rig.camera;
+  camera.camera_id = 3;
+  model.AddCamera(camera);
+  for (size_t i = 2; i < 8; ++i) {
+    Image image;
+    image.image_id = static_cast<image_t>(20 - i);
+    image.name = dataset_->camera_frames[i].name;
+    image.camera_id = 3;
+    image.cam_from_world = dataset_->ground_truth->world_from_cam[i].Inverse();
+    image.exposure = dataset_->ground_truth->exposures.at(image.name);
+    model.AddImage(image);
+  }
+  TempDir dir;
+  WriteModel(dir / "model", model);
+  EvaluationInput input = InputFromDataset(*dataset_);
+  ApplyModel(ReadModel(dir / "model"), dir / "model", &input);
+  const EvaluationResult r = Run(input);
+  ASSERT_EQ(r.images.size(), 6u);
+  EXPECT_EQ(r.images[0].name, dataset_->camera_frames[2].name);
+  EXPECT_LT(r.pose_errors->translation_raw.max, 1e-9);
+
+  Reconstruction strangers = model;
+  Reconstruction renamed;
+  renamed.AddCamera(camera);
+  Image image = strangers.Images().begin()->second;
+  image.name = "other_drive_0001.png";
+  renamed.AddImage(image);
+  EvaluationInput bad = InputFromDataset(*dataset_);
+  try {
+    ApplyModel(renamed, "MODEL", &bad);
+    FAIL() << "expected FormatError";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("none of the model's 1 image names matches"), std::string::npos) << e.what();
+  }
+  Reconstruction wrong_size;
+  Camera small = camera;
+  small.width = 100;
+  wrong_size.AddCamera(small);
+  wrong_size.AddImage(strangers.Images().begin()->second);
+  EXPECT_THROW(ApplyModel(wrong_size, "MODEL", &bad), FormatError);
+
+  std::map<std::string, double> partial = {{dataset_->camera_frames[0].name, 1.0}};
+  EvaluationInput all = InputFromDataset(*dataset_);
+  try {
+    ApplyExposures(partial, "EXPOSURES", &all);
+    FAIL() << "expected FormatError";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("EXPOSURES: no exposure for image " + dataset_->camera_frames[1].name),
+              std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Evaluation, DumpWritesComparisonsPlotAndMap) {
+  TempDir dir;
+  EvaluationOptions options;
+  options.dump_dir = dir / "dump";
+  const EvaluationResult r = Evaluate(Truth(), options);
+  EXPECT_TRUE(fs::exists(dir / "dump/000000_compare.png"));
+  EXPECT_TRUE(fs::exists(dir / "dump/000009_compare.png"));
+  std::ifstream svg(dir / "dump/psnr_per_frame.svg");
+  const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("<polyline"), std::string::npos);
+  // The PLY reads back with our own reader: one vertex per map point.
+  EXPECT_EQ(ReadScan(dir / "dump/map_rgb.ply").points.size(), r.map_points);
+}
+
+}  // namespace
+}  // namespace lvba
