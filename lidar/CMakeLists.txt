@@ -1,7 +1,13 @@
 # LiDAR side: scans and their files (voxel map, LiDAR BA and the visibility map follow).
 add_library(lvba_lidar
+  camera_pose_update.cc
+  lidar_ba.cc
+  plane_cost.cc
+  plane_voxel_map.cc
   point_cloud_formats.cc
+  point_cluster.cc
   scan_io.cc
+  visibility_map.cc
 )
 target_include_directories(lvba_lidar PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lvba_lidar PUBLIC lvba_core)
+target_link_libraries(lvba_lidar PUBLIC lvba_core OpenMP::OpenMP_CXX)

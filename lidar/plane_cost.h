@@ -1,0 +1,31 @@
+#pragma once
+// The BALM2 plane cost of one voxel and its exact derivatives (paper Sec. II-B; BALM2, Liu et al.).
+// A voxel holds world-frame clusters of the points each scan put into it. With the merged cluster
+// (N, S, P), mean mu = S / N and covariance A = P / N - mu mu^T, the cost is
+//     L = N * lambda_min(A) = sum_i (u^T (q_i - mu))^2,
+// the squared point-to-plane distances to the best plane (u: eigenvector of lambda_min).
+// Each scan j's pose is perturbed on the left, q <- Exp(phi_j) q + rho_j, delta_j = (phi_j, rho_j).
+// The gradient and Hessian below are exact to second order, including the eigenvector-
+// perturbation term sum_k (u_k^T dA u)^2 / (lambda_min - lambda_k); derivation in the .cc.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lidar/point_cluster.h"
+
+namespace lvba {
+
+struct PlaneCostDerivatives {
+  double cost = 0;
+  std::vector<Eigen::Matrix<double, 6, 1>> gradient;  // per scan in the voxel
+  // hessian[a][b]: 6x6 block between the voxel's scans a and b.
+  std::vector<std::vector<Eigen::Matrix<double, 6, 6>>> hessian;
+};
+
+// Cost only.
+double PlaneCost(const std::vector<PointCluster>& world_clusters);
+// Cost, gradient and Hessian with respect to the per-scan left perturbations.
+PlaneCostDerivatives PlaneCostWithDerivatives(const std::vector<PointCluster>& world_clusters);
+
+}  // namespace lvba
