@@ -3,6 +3,7 @@ add_library(lvba_lidar
   camera_pose_update.cc
   lidar_ba.cc
   plane_cost.cc
+  plane_points.cc
   plane_voxel_map.cc
   point_cloud_formats.cc
   point_cluster.cc

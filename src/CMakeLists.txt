@@ -54,8 +54,15 @@ add_library(lvba_evaluation
 target_link_libraries(lvba_evaluation PUBLIC lvba_core lvba_dataset PRIVATE lvba_lidar lvba_image
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
+# Pipeline stages on a Dataset.
+add_library(lvba_pipeline
+  pipeline/lidar_stage.cc
+)
+target_link_libraries(lvba_pipeline PUBLIC lvba_core lvba_dataset lvba_lidar PRIVATE OpenMP::OpenMP_CXX)
+
 # The command-line front end; main.cc only dispatches.
 add_library(lvba_cli
   cli/commands.cc
 )
-target_link_libraries(lvba_cli PUBLIC lvba_core lvba_colmap_io lvba_dataset lvba_simulator lvba_evaluation CLI11::CLI11)
+target_link_libraries(lvba_cli PUBLIC lvba_core lvba_colmap_io lvba_dataset lvba_simulator lvba_evaluation lvba_pipeline
+                      nlohmann_json::nlohmann_json CLI11::CLI11)

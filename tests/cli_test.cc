@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "colmap_io/model_io.h"
 #include "support/random_reconstruction.h"
@@ -80,6 +81,25 @@ TEST(Cli, EvalWritesReportAndDump) {
                                            " --exposures " + dir / "exposures.txt");
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.output.find("no exposure for image 000001.png"), std::string::npos) << missing.output;
+}
+
+TEST(Cli, LidarBAWritesPosesPlanePointsAndReport) {
+  testing::TempDir dir;
+  ASSERT_EQ(testing::RunCommand(kLvba + " simulate --out " + dir / "sim" + " --frames 6 --width 64 --height 48 --lidar-drift 0.02,0.2").exit_code, 0);
+  const auto r = testing::RunCommand(kLvba + " lidar-ba --dataset " + dir / "sim" + " --no-keyframes --out " + dir / "ba");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("lidar-ba:"), std::string::npos) << r.output;
+  for (const char* f : {"poses/lidar_poses.txt", "poses/camera_poses.txt", "plane_points.ply", "report.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "ba/" + f)) << f;
+  }
+  std::ifstream report(dir / "ba/report.json");
+  const std::string text((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"thickness_after_m\""), std::string::npos);
+  // The written poses are readable, one per frame, and evaluate.
+  const auto eval = testing::RunCommand(kLvba + " eval --dataset " + dir / "sim" + " --no-keyframes --out " + dir / "ev" +
+                                        " --lidar-poses " + dir / "ba/poses/lidar_poses.txt --camera-poses " +
+                                        dir / "ba/poses/camera_poses.txt");
+  EXPECT_EQ(eval.exit_code, 0) << eval.output;
 }
 
 }  // namespace

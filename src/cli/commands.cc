@@ -11,6 +11,12 @@
 #include "colmap_io/model_io.h"
 #include "dataset/dataset_loader.h"
 #include "evaluation/evaluator.h"
+#include "geometry/timed_pose.h"
+#include "pipeline/lidar_stage.h"
+#include "util/atomic_directory.h"
+#include "util/atomic_file.h"
+
+#include <nlohmann/json.hpp>
 #include "simulator/simulator.h"
 #include "util/error.h"
 #include "util/progress.h"
@@ -150,7 +156,7 @@ void AddEval(CLI::App* app) {
                                   "PSNR/SSIM/coverage (and pose/exposure errors with ground truth)");
   struct Options {
     DatasetArgs data;
-    std::string model, exposures, lidar_poses, out, dump;
+    std::string model, exposures, lidar_poses, camera_poses, out, dump;
     EvaluationOptions eval;
   };
   auto opt = std::make_shared<Options>();
@@ -158,6 +164,7 @@ void AddEval(CLI::App* app) {
   cmd->add_option("--model", opt->model, "COLMAP sparse model whose poses (matched by image name) are judged");
   cmd->add_option("--exposures", opt->exposures, "'name eps' file of relative exposures (default: model's, else 1)");
   cmd->add_option("--lidar-poses", opt->lidar_poses, "TUM world_from_lidar poses placing the scans (default: dataset's)");
+  cmd->add_option("--camera-poses", opt->camera_poses, "TUM world_from_cam poses to judge (camera-clock timestamps)");
   cmd->add_option("--out", opt->out, "output folder for report.json")->required();
   cmd->add_option("--dump", opt->dump, "folder for comparison PNGs, psnr_per_frame.svg and map_rgb.ply");
   cmd->add_option("--voxel-size", opt->eval.map.voxel_size, "radiance map voxel size (m)")->capture_default_str();
@@ -169,6 +176,7 @@ void AddEval(CLI::App* app) {
     if (!opt->model.empty()) ApplyModel(ReadModel(opt->model), opt->model, &input);
     if (!opt->exposures.empty()) ApplyExposures(ReadExposuresFile(opt->exposures), opt->exposures, &input);
     if (!opt->lidar_poses.empty()) ApplyLidarPoses(opt->lidar_poses, &input);
+    if (!opt->camera_poses.empty()) ApplyCameraPoses(opt->camera_poses, &input);
     opt->eval.render.voxel_size = opt->eval.map.voxel_size;
     opt->eval.dump_dir = opt->dump;
     const EvaluationResult result = Evaluate(input, opt->eval);
@@ -180,6 +188,69 @@ void AddEval(CLI::App* app) {
       std::printf("eval: camera error (aligned) median %.4f m / %.4f deg\n", result.pose_errors->translation_aligned.median,
                   result.pose_errors->rotation_aligned_deg.median);
     }
+  });
+}
+
+// Binary little-endian PLY of plane points with their normals.
+void WritePlanePointsPly(const std::string& path, const std::vector<PlanePoint>& points) {
+  AtomicFile file(path);
+  std::ostream& s = file.stream();
+  s << "ply\nformat binary_little_endian 1.0\ncomment lvba LiDAR BA plane points\nelement vertex " << points.size()
+    << "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+    << "end_header\n";
+  for (const PlanePoint& p : points) {
+    const float v[6] = {float(p.xyz.x()), float(p.xyz.y()), float(p.xyz.z()), float(p.normal.x()), float(p.normal.y()), float(p.normal.z())};
+    s.write(reinterpret_cast<const char*>(v), sizeof(v));
+  }
+  file.Commit();
+}
+
+void AddLidarBA(CLI::App* app) {
+  auto* cmd = app->add_subcommand("lidar-ba",
+                                  "Stage 1 alone: LiDAR bundle adjustment (BALM2-style), camera poses moved by eq. 1, "
+                                  "plane points");
+  struct Options {
+    DatasetArgs data;
+    std::string out;
+    LidarStageOptions stage;
+  };
+  auto opt = std::make_shared<Options>();
+  AddDatasetOptions(cmd, &opt->data);
+  cmd->add_option("--out", opt->out, "output folder (replaced atomically)")->required();
+  cmd->add_option("--root-voxel", opt->stage.ba.voxels.root_voxel_size, "root voxel size (m) of the final iterations")
+      ->capture_default_str();
+  cmd->callback([opt] {
+    const Dataset dataset = LoadFromArgs(&opt->data);
+    std::vector<double>& sizes = opt->stage.ba.root_voxel_sizes;
+    for (double& s : sizes) s = std::max(s, opt->stage.ba.voxels.root_voxel_size);
+    const LidarStageResult r = RunLidarStage(dataset, opt->stage);
+    AtomicDirectory out(opt->out);
+    std::filesystem::create_directories(out.path() + "/poses");
+    std::vector<TimedPose> lidar, cams;
+    for (size_t j = 0; j < dataset.lidar_frames.size(); ++j) lidar.push_back({dataset.lidar_frames[j].timestamp, r.world_from_lidar[j]});
+    for (size_t i = 0; i < dataset.camera_frames.size(); ++i) {
+      cams.push_back({dataset.camera_frames[i].timestamp + dataset.rig.time_offset, r.world_from_cam[i]});
+    }
+    WriteTumFile(out.path() + "/poses/lidar_poses.txt", lidar);
+    WriteTumFile(out.path() + "/poses/camera_poses.txt", cams);
+    WritePlanePointsPly(out.path() + "/plane_points.ply", r.plane_points);
+    nlohmann::json report = {{"lidar_ba",
+                              {{"optimised", r.ba.optimised}, {"plane_voxels", r.ba.plane_voxels},
+                               {"cost_before", r.ba.initial_cost}, {"cost_after", r.ba.final_cost},
+                               {"thickness_before_m", r.ba.initial_thickness}, {"thickness_after_m", r.ba.final_thickness},
+                               {"lm_iterations", r.ba.lm_iterations}, {"fixed_scans", r.ba.fixed_scans}}},
+                             {"counts", {{"scans", dataset.lidar_frames.size()}, {"scan_points", r.scan_points},
+                                         {"plane_points", r.plane_points.size()}, {"visibility_voxels", r.visibility->NumVoxels()}}},
+                             {"warnings", r.warnings}};
+    {
+      AtomicFile file(out.path() + "/report.json", false);
+      file.stream() << report.dump(2) << "\n";
+      file.Commit();
+    }
+    out.Commit();
+    std::printf("lidar-ba: %zu plane voxels, thickness %.4f -> %.4f m, %zu plane points -> %s\n", r.ba.plane_voxels,
+                r.ba.initial_thickness, r.ba.final_thickness, r.plane_points.size(), opt->out.c_str());
+    for (const std::string& w : r.warnings) std::printf("warning: %s\n", w.c_str());
   });
 }
 
@@ -195,6 +266,7 @@ int RunCommandLine(int argc, char** argv) {
   AddSimulate(&app);
   AddInspect(&app);
   AddEval(&app);
+  AddLidarBA(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -90,18 +90,36 @@ void ApplyExposures(const std::map<std::string, double>& exposures, const std::s
   }
 }
 
-void ApplyLidarPoses(const std::string& tum_path, EvaluationInput* input) {
+namespace {
+
+// For each time, the pose of `tum_path` within 1 ms of it; throws FormatError naming the first miss.
+std::vector<Rigid3d> PosesAtTimes(const std::string& tum_path, const std::vector<double>& times, const std::string& what) {
   const std::vector<TimedPose> poses = ReadTumFile(tum_path);
   if (poses.empty()) throw FormatError(tum_path + ": no poses");
-  const Dataset& d = *input->dataset;
-  for (size_t i = 0; i < d.lidar_frames.size(); ++i) {
-    const TimedPose& p = poses[NearestPoseIndex(poses, d.lidar_frames[i].timestamp)];
-    if (std::abs(p.timestamp - d.lidar_frames[i].timestamp) > 1e-3) {
-      throw FormatError(tum_path + ": no pose within 1 ms of LiDAR frame " + std::to_string(i) + " (t=" +
-                        std::to_string(d.lidar_frames[i].timestamp) + ")");
+  std::vector<Rigid3d> out;
+  for (size_t i = 0; i < times.size(); ++i) {
+    const TimedPose& p = poses[NearestPoseIndex(poses, times[i])];
+    if (std::abs(p.timestamp - times[i]) > 1e-3) {
+      throw FormatError(tum_path + ": no pose within 1 ms of " + what + " " + std::to_string(i) + " (t=" +
+                        std::to_string(times[i]) + ")");
     }
-    input->world_from_lidar[i] = p.world_from_sensor;
+    out.push_back(p.world_from_sensor);
   }
+  return out;
+}
+
+}  // namespace
+
+void ApplyLidarPoses(const std::string& tum_path, EvaluationInput* input) {
+  std::vector<double> times;
+  for (const LidarFrame& f : input->dataset->lidar_frames) times.push_back(f.timestamp);
+  input->world_from_lidar = PosesAtTimes(tum_path, times, "LiDAR frame");
+}
+
+void ApplyCameraPoses(const std::string& tum_path, EvaluationInput* input) {
+  std::vector<double> times;
+  for (const CameraFrame& f : input->dataset->camera_frames) times.push_back(f.timestamp + input->dataset->rig.time_offset);
+  input->world_from_cam = PosesAtTimes(tum_path, times, "camera frame");
 }
 
 EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions& options) {

@@ -35,6 +35,8 @@ void ApplyModel(const Reconstruction& model, const std::string& model_dir, Evalu
 void ApplyExposures(const std::map<std::string, double>& exposures, const std::string& path, EvaluationInput* input);
 // LiDAR poses from a TUM file, matched to LiDAR frames by timestamp (within 1 ms).
 void ApplyLidarPoses(const std::string& tum_path, EvaluationInput* input);
+// Camera poses (world_from_cam) from a TUM file with camera-clock timestamps, matched within 1 ms.
+void ApplyCameraPoses(const std::string& tum_path, EvaluationInput* input);
 
 struct EvaluationOptions {
   RadianceMapOptions map;

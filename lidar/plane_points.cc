@@ -1,0 +1,61 @@
+#include "lidar/plane_points.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
+
+namespace lvba {
+
+std::vector<PlanePoint> ExtractPlanePoints(const std::vector<PlaneVoxel>& voxels,
+                                           const std::vector<std::vector<Eigen::Vector3d>>& scans,
+                                           const std::vector<Rigid3d>& world_from_scan, double spacing) {
+  std::vector<std::vector<PlanePoint>> per_voxel(voxels.size());
+#pragma omp parallel for schedule(dynamic, 16)
+  for (long v = 0; v < static_cast<long>(voxels.size()); ++v) {
+    const PlaneVoxel& voxel = voxels[v];
+    PointCluster merged;
+    Eigen::Vector3d sensors = Eigen::Vector3d::Zero();
+    for (size_t k = 0; k < voxel.scans.size(); ++k) {
+      merged += voxel.local[k].Transformed(world_from_scan[voxel.scans[k]]);
+      sensors += world_from_scan[voxel.scans[k]].translation;
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(merged.Covariance());
+    Eigen::Vector3d normal = eig.eigenvectors().col(0);
+    if (normal.dot(sensors / voxel.scans.size() - merged.Mean()) < 0) normal = -normal;
+    struct Cell {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      int count = 0;
+      std::set<uint32_t> scans;
+    };
+    std::map<std::tuple<int64_t, int64_t, int64_t>, Cell> cells;
+    for (size_t k = 0; k < voxel.scans.size(); ++k) {
+      const uint32_t scan = voxel.scans[k];
+      for (uint32_t i : voxel.points[k]) {
+        const Eigen::Vector3d p = world_from_scan[scan] * scans[scan][i];
+        Cell& c = cells[{int64_t(std::floor(p.x() / spacing)), int64_t(std::floor(p.y() / spacing)),
+                         int64_t(std::floor(p.z() / spacing))}];
+        c.sum += p;
+        ++c.count;
+        c.scans.insert(scan);
+      }
+    }
+    for (const auto& [key, c] : cells) {
+      PlanePoint point;
+      const Eigen::Vector3d centroid = c.sum / c.count;
+      // On the plane: the cell centroid projected along the normal through the voxel mean.
+      point.xyz = centroid - normal * normal.dot(centroid - merged.Mean());
+      point.normal = normal;
+      point.scans.assign(c.scans.begin(), c.scans.end());
+      per_voxel[v].push_back(std::move(point));
+    }
+  }
+  std::vector<PlanePoint> out;
+  for (auto& points : per_voxel) {
+    for (auto& p : points) out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace lvba

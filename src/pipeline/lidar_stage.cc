@@ -1,0 +1,75 @@
+#include "pipeline/lidar_stage.h"
+
+#include "lidar/camera_pose_update.h"
+#include "lidar/scan_io.h"
+#include "util/error.h"
+#include "util/progress.h"
+
+namespace lvba {
+
+std::string LidarStageOptions::Check() const {
+  const std::string ba_problem = ba.Check();
+  if (!ba_problem.empty()) return ba_problem;
+  if (!(plane_point_spacing > 0)) return "plane_point_spacing must be positive";
+  if (!(min_range >= 0 && min_range < ba.max_range)) return "min_range must be in [0, max_range)";
+  return visibility.Check();
+}
+
+LidarStageResult RunLidarStage(const Dataset& dataset, const LidarStageOptions& options) {
+  const std::string problem = options.Check();
+  if (!problem.empty()) throw OptionError(problem);
+  LidarStageResult result;
+  const size_t m = dataset.lidar_frames.size();
+  std::vector<std::vector<Eigen::Vector3d>> scans(m);
+  std::vector<size_t> counts(m, 0), dropped(m, 0);
+  {
+    Progress progress("lidar: read scans", m);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long j = 0; j < static_cast<long>(m); ++j) {
+      const ScanReadResult read = ReadScan(dataset.lidar_frames[j].scan_path);
+      std::vector<Eigen::Vector3d> kept;
+      kept.reserve(read.points.size());
+      for (const LidarPoint& p : read.points) {
+        const double r = p.Position().norm();
+        if (r >= options.min_range && r <= options.ba.max_range) kept.push_back(p.Position());
+      }
+      counts[j] = read.points.size();
+      dropped[j] = read.num_non_finite_dropped;
+      scans[j] = options.ba.downsample > 0 ? DownsampleVoxelGrid(kept, options.ba.downsample) : kept;
+      progress.Tick();
+    }
+  }
+  for (size_t j = 0; j < m; ++j) {
+    result.scan_points += counts[j];
+    result.dropped_non_finite += dropped[j];
+    if (scans[j].empty()) result.warnings.push_back(dataset.lidar_frames[j].scan_path + ": no usable points in range");
+  }
+  if (result.dropped_non_finite > 0) {
+    result.warnings.push_back(std::to_string(result.dropped_non_finite) + " non-finite scan points dropped");
+  }
+  std::vector<Rigid3d> before;
+  for (const LidarFrame& f : dataset.lidar_frames) before.push_back(f.world_from_lidar);
+  if (options.skip_ba || m < 2) {
+    result.world_from_lidar = before;
+    result.ba.world_from_scan = before;
+    // Still voxelise once: the plane points come from the (unchanged) poses.
+    PlaneVoxelOptions vo = options.ba.voxels;
+    result.plane_points = ExtractPlanePoints(BuildPlaneVoxels(scans, before, vo), scans, before, options.plane_point_spacing);
+  } else {
+    result.ba = RunLidarBA(scans, before, options.ba);
+    result.world_from_lidar = result.ba.world_from_scan;
+    PlaneVoxelOptions vo = options.ba.voxels;
+    result.plane_points = ExtractPlanePoints(BuildPlaneVoxels(scans, result.world_from_lidar, vo), scans,
+                                             result.world_from_lidar, options.plane_point_spacing);
+    for (const std::string& w : result.ba.warnings) result.warnings.push_back(w);
+  }
+  std::vector<double> camera_times, lidar_times;
+  std::vector<Rigid3d> cams;
+  for (const CameraFrame& f : dataset.camera_frames) camera_times.push_back(f.timestamp), cams.push_back(f.world_from_cam);
+  for (const LidarFrame& f : dataset.lidar_frames) lidar_times.push_back(f.timestamp);
+  result.world_from_cam = UpdateCameraPoses(camera_times, cams, lidar_times, before, result.world_from_lidar);
+  result.visibility = std::make_unique<VisibilityMap>(scans, result.world_from_lidar, lidar_times, camera_times, options.visibility);
+  return result;
+}
+
+}  // namespace lvba

@@ -1,0 +1,38 @@
+#pragma once
+// Stage 1 of the pipeline on a Dataset: read and filter the scans, run LiDAR BA, move the cameras
+// with their LiDAR frames (eq. 1), and build the products the visual BA needs: plane points and
+// the global visibility voxel map.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dataset/dataset.h"
+#include "lidar/lidar_ba.h"
+#include "lidar/plane_points.h"
+#include "lidar/visibility_map.h"
+
+namespace lvba {
+
+struct LidarStageOptions {
+  LidarBAOptions ba;
+  double plane_point_spacing = 0.1;  // metres between plane points
+  double min_range = 1.0;            // points nearer the sensor (the vehicle itself) are dropped
+  VisibilityMapOptions visibility;
+  bool skip_ba = false;              // --skip-lidar-ba: keep the input LiDAR poses
+  std::string Check() const;
+};
+
+struct LidarStageResult {
+  std::vector<Rigid3d> world_from_lidar;  // per dataset LiDAR frame
+  std::vector<Rigid3d> world_from_cam;    // per dataset camera frame, after eq. (1)
+  LidarBAResult ba;
+  std::vector<PlanePoint> plane_points;
+  std::unique_ptr<VisibilityMap> visibility;
+  size_t scan_points = 0, dropped_non_finite = 0;
+  std::vector<std::string> warnings;
+};
+
+LidarStageResult RunLidarStage(const Dataset& dataset, const LidarStageOptions& options);
+
+}  // namespace lvba
