@@ -54,11 +54,24 @@ add_library(lvba_evaluation
 target_link_libraries(lvba_evaluation PUBLIC lvba_core lvba_dataset PRIVATE lvba_lidar lvba_image
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
+# Image pyramids (core types only, no OpenCV).
+target_sources(lvba_image PRIVATE image/image_pyramid.cc)
+
+# Stage 2: photometric visual BA (scene points, visibility, cost, adjuster, coarse to fine).
+add_library(lvba_visual
+  visual/photometric_cost.cc
+  visual/pose_manifold.cc
+  visual/scene_points.cc
+  visual/visual_ba.cc
+)
+target_link_libraries(lvba_visual PUBLIC lvba_core lvba_lidar lvba_image Ceres::ceres PRIVATE OpenMP::OpenMP_CXX)
+
 # Pipeline stages on a Dataset.
 add_library(lvba_pipeline
   pipeline/lidar_stage.cc
+  pipeline/visual_stage.cc
 )
-target_link_libraries(lvba_pipeline PUBLIC lvba_core lvba_dataset lvba_lidar PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(lvba_pipeline PUBLIC lvba_core lvba_dataset lvba_lidar lvba_visual PRIVATE lvba_image OpenMP::OpenMP_CXX)
 
 # The command-line front end; main.cc only dispatches.
 add_library(lvba_cli

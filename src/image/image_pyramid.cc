@@ -1,0 +1,81 @@
+#include "image/image_pyramid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lvba {
+
+bool FloatImage::Sample(double x, double y, Eigen::Vector3d* value, Eigen::Vector3d* dx, Eigen::Vector3d* dy) const {
+  const double u = x - 0.5, v = y - 0.5;
+  if (!(u >= 0) || !(v >= 0) || u >= width - 1 || v >= height - 1) return false;
+  const int x0 = static_cast<int>(u), y0 = static_cast<int>(v);
+  const double ax = u - x0, ay = v - y0;
+  const float* a = &rgb[(size_t(y0) * width + x0) * 3];
+  const float* b = a + 3;
+  const float* c = a + size_t(width) * 3;
+  const float* d = c + 3;
+  for (int k = 0; k < 3; ++k) {
+    const double top = a[k] + ax * (b[k] - a[k]), bottom = c[k] + ax * (d[k] - c[k]);
+    (*value)[k] = top + ay * (bottom - top);
+    if (dx != nullptr) (*dx)[k] = (1 - ay) * (b[k] - a[k]) + ay * (d[k] - c[k]);
+    if (dy != nullptr) (*dy)[k] = bottom - top;
+  }
+  return true;
+}
+
+namespace {
+
+void GaussianBlur(FloatImage* image, double sigma) {
+  const int r = static_cast<int>(std::ceil(3 * sigma));
+  std::vector<float> kernel(2 * r + 1);
+  float sum = 0;
+  for (int i = -r; i <= r; ++i) sum += kernel[i + r] = std::exp(-i * i / (2 * sigma * sigma));
+  for (float& v : kernel) v /= sum;
+  const int w = image->width, h = image->height;
+  std::vector<float> tmp(image->rgb.size());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        float s = 0;
+        for (int i = -r; i <= r; ++i) s += kernel[i + r] * image->rgb[(size_t(y) * w + std::clamp(x + i, 0, w - 1)) * 3 + c];
+        tmp[(size_t(y) * w + x) * 3 + c] = s;
+      }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        float s = 0;
+        for (int i = -r; i <= r; ++i) s += kernel[i + r] * tmp[(size_t(std::clamp(y + i, 0, h - 1)) * w + x) * 3 + c];
+        image->rgb[(size_t(y) * w + x) * 3 + c] = s;
+      }
+}
+
+}  // namespace
+
+ImagePyramid::ImagePyramid(const ImageRgb8& image, int levels, double blur_sigma) {
+  FloatImage base;
+  base.width = image.width;
+  base.height = image.height;
+  base.rgb.assign(image.data.begin(), image.data.end());
+  levels_.push_back(std::move(base));
+  for (int l = 1; l < levels; ++l) {
+    const FloatImage& prev = levels_.back();
+    FloatImage next;
+    next.width = prev.width / 2;
+    next.height = prev.height / 2;
+    if (next.width < 8 || next.height < 8) break;
+    next.rgb.resize(size_t(next.width) * next.height * 3);
+    for (int y = 0; y < next.height; ++y)
+      for (int x = 0; x < next.width; ++x)
+        for (int k = 0; k < 3; ++k) {
+          auto at = [&](int xx, int yy) { return prev.rgb[(size_t(yy) * prev.width + xx) * 3 + k]; };
+          next.rgb[(size_t(y) * next.width + x) * 3 + k] =
+              0.25f * (at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) + at(2 * x + 1, 2 * y + 1));
+        }
+    levels_.push_back(std::move(next));
+  }
+  if (blur_sigma > 0) {
+    for (FloatImage& level : levels_) GaussianBlur(&level, blur_sigma);
+  }
+}
+
+}  // namespace lvba

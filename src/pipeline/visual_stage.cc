@@ -1,0 +1,50 @@
+#include "pipeline/visual_stage.h"
+
+#include "geometry/timed_pose.h"
+#include "image/image_io.h"
+#include "util/error.h"
+#include "util/nearest_in_time.h"
+#include "util/progress.h"
+
+namespace lvba {
+
+VisualStageResult RunVisualStage(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options) {
+  const std::string problem = options.Check();
+  if (!problem.empty()) throw OptionError(problem);
+  const size_t n = dataset.camera_frames.size();
+  VisualFrames frames;
+  frames.camera = &dataset.rig.camera;
+  frames.pyramids.resize(n);
+  frames.plane_points = &lidar.plane_points;
+  frames.visibility = lidar.visibility.get();
+  {
+    Progress progress("visual: image pyramids", n);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long i = 0; i < static_cast<long>(n); ++i) {
+      frames.pyramids[i] = ImagePyramid(ReadImageRgb8(dataset.camera_frames[i].image_path), options.pyramid_levels,
+                                      options.image_blur_sigma);
+      progress.Tick();
+    }
+  }
+  std::vector<TimedPose> lidar_trajectory;
+  for (size_t j = 0; j < dataset.lidar_frames.size(); ++j) {
+    lidar_trajectory.push_back({dataset.lidar_frames[j].timestamp, lidar.world_from_lidar[j]});
+  }
+  std::vector<Rigid3d> initial(n), priors(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double t = dataset.camera_frames[i].timestamp;
+    frames.nearest_lidar.push_back(static_cast<uint32_t>(NearestPoseIndex(lidar_trajectory, t)));
+    initial[i] = lidar.world_from_cam[i].Inverse();
+    priors[i] = (InterpolatePose(lidar_trajectory, t) * dataset.rig.lidar_from_cam).Inverse();
+  }
+  VisualStageResult result;
+  result.ba = RunVisualBA(frames, initial, priors, options);
+  for (size_t i = 0; i < n; ++i) {
+    result.world_from_cam.push_back(result.ba.cam_from_world[i].Inverse());
+    result.ba.scene.GetImage(static_cast<image_t>(i)).name = dataset.camera_frames[i].name;
+  }
+  result.exposures = result.ba.exposures;
+  return result;
+}
+
+}  // namespace lvba

@@ -1,0 +1,22 @@
+#pragma once
+// Stage 2 of the pipeline on a Dataset: image pyramids, the pose priors (the LiDAR trajectory after
+// LiDAR BA, interpolated at each image time, times lidar_from_cam), and the photometric visual BA
+// starting from the camera poses the LiDAR stage produced (eq. 1).
+
+#include <vector>
+
+#include "dataset/dataset.h"
+#include "pipeline/lidar_stage.h"
+#include "visual/visual_ba.h"
+
+namespace lvba {
+
+struct VisualStageResult {
+  std::vector<Rigid3d> world_from_cam;  // per camera frame
+  std::vector<double> exposures;        // per camera frame, first 1
+  VisualBAResult ba;                    // scene: image ids are camera frame indices, names the frames'
+};
+
+VisualStageResult RunVisualStage(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options);
+
+}  // namespace lvba

@@ -1,0 +1,80 @@
+#include "visual/pose_manifold.h"
+
+#include <Eigen/Geometry>
+
+namespace lvba {
+namespace {
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+Eigen::Quaterniond ExpSO3(const Eigen::Vector3d& phi) {
+  const double angle = phi.norm();
+  if (angle < 1e-12) return Eigen::Quaterniond(1, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z()).normalized();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, phi / angle));
+}
+
+// d(ambient)/d(tangent) at delta = 0: rows qx qy qz qw tx ty tz, columns phi, rho.
+Eigen::Matrix<double, 7, 6> PlusJacobianAt(const double* x) {
+  const Eigen::Vector3d qv(x[0], x[1], x[2]);
+  const double qw = x[3];
+  const Eigen::Vector3d t(x[4], x[5], x[6]);
+  Eigen::Matrix<double, 7, 6> p = Eigen::Matrix<double, 7, 6>::Zero();
+  p.block<3, 3>(0, 0) = 0.5 * (qw * Eigen::Matrix3d::Identity() - Skew(qv));
+  p.block<1, 3>(3, 0) = -0.5 * qv.transpose();
+  p.block<3, 3>(4, 0) = -Skew(t);
+  p.block<3, 3>(4, 3) = Eigen::Matrix3d::Identity();
+  return p;
+}
+
+}  // namespace
+
+bool CamFromWorldManifold::Plus(const double* x, const double* delta, double* out) const {
+  const Eigen::Quaterniond q(x[3], x[0], x[1], x[2]);
+  const Eigen::Vector3d t(x[4], x[5], x[6]);
+  const Eigen::Quaterniond dq = ExpSO3(Eigen::Vector3d(delta[0], delta[1], delta[2]));
+  const Eigen::Quaterniond q2 = (dq * q).normalized();
+  const Eigen::Vector3d t2 = dq * t + Eigen::Vector3d(delta[3], delta[4], delta[5]);
+  out[0] = q2.x(), out[1] = q2.y(), out[2] = q2.z(), out[3] = q2.w();
+  out[4] = t2.x(), out[5] = t2.y(), out[6] = t2.z();
+  return true;
+}
+
+bool CamFromWorldManifold::PlusJacobian(const double* x, double* jacobian) const {
+  Eigen::Map<Eigen::Matrix<double, 7, 6, Eigen::RowMajor>> out(jacobian);
+  out = PlusJacobianAt(x);
+  return true;
+}
+
+bool CamFromWorldManifold::Minus(const double* y, const double* x, double* out) const {
+  const Eigen::Quaterniond qy(y[3], y[0], y[1], y[2]), qx(x[3], x[0], x[1], x[2]);
+  const Eigen::AngleAxisd aa(qy * qx.conjugate());
+  Eigen::Vector3d phi = aa.angle() * aa.axis();
+  if (aa.angle() > M_PI) phi = (aa.angle() - 2 * M_PI) * aa.axis();
+  const Eigen::Vector3d rho = Eigen::Vector3d(y[4], y[5], y[6]) - ExpSO3(phi) * Eigen::Vector3d(x[4], x[5], x[6]);
+  for (int k = 0; k < 3; ++k) out[k] = phi[k], out[3 + k] = rho[k];
+  return true;
+}
+
+bool CamFromWorldManifold::MinusJacobian(const double* x, double* jacobian) const {
+  Eigen::Map<Eigen::Matrix<double, 6, 7, Eigen::RowMajor>> out(jacobian);
+  out = TangentToAmbient(x);
+  return true;
+}
+
+Eigen::Matrix<double, 6, 7> TangentToAmbient(const double* x) {
+  // P = [[A, 0], [B, I]] with A^T A = I / 4 for a unit quaternion: L = [[4 A^T, 0], [-4 B A^T, I]].
+  const Eigen::Matrix<double, 7, 6> p = PlusJacobianAt(x);
+  const Eigen::Matrix<double, 4, 3> a = p.block<4, 3>(0, 0);
+  const Eigen::Matrix3d b = p.block<3, 3>(4, 0);
+  Eigen::Matrix<double, 6, 7> l = Eigen::Matrix<double, 6, 7>::Zero();
+  l.block<3, 4>(0, 0) = 4 * a.transpose();
+  l.block<3, 4>(3, 0) = -4 * b * a.transpose();
+  l.block<3, 3>(3, 4) = Eigen::Matrix3d::Identity();
+  return l;
+}
+
+}  // namespace lvba

@@ -1,0 +1,260 @@
+#include "visual/scene_points.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+namespace lvba {
+namespace {
+
+// |G(sigma 1) - G(sigma 2)| of the level's luminance, separable, clamped borders.
+std::vector<float> DogImage(const FloatImage& image) {
+  const int w = image.width, h = image.height;
+  std::vector<float> grey(size_t(w) * h);
+  for (size_t k = 0; k < grey.size(); ++k) {
+    grey[k] = 0.299f * image.rgb[3 * k] + 0.587f * image.rgb[3 * k + 1] + 0.114f * image.rgb[3 * k + 2];
+  }
+  auto blur = [&](double sigma) {
+    const int r = static_cast<int>(std::ceil(3 * sigma));
+    std::vector<float> kernel(2 * r + 1);
+    float sum = 0;
+    for (int i = -r; i <= r; ++i) sum += kernel[i + r] = std::exp(-i * i / (2 * sigma * sigma));
+    for (float& v : kernel) v /= sum;
+    std::vector<float> tmp(grey.size()), out(grey.size());
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        float s = 0;
+        for (int i = -r; i <= r; ++i) s += kernel[i + r] * grey[size_t(y) * w + std::clamp(x + i, 0, w - 1)];
+        tmp[size_t(y) * w + x] = s;
+      }
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        float s = 0;
+        for (int i = -r; i <= r; ++i) s += kernel[i + r] * tmp[size_t(std::clamp(y + i, 0, h - 1)) * w + x];
+        out[size_t(y) * w + x] = s;
+      }
+    return out;
+  };
+  const std::vector<float> a = blur(1.0), b = blur(2.0);
+  std::vector<float> dog(grey.size());
+  for (size_t k = 0; k < dog.size(); ++k) dog[k] = std::abs(a[k] - b[k]);
+  return dog;
+}
+
+// Eq. (3) geometry: view direction against the optical axis and the normal; centre inside.
+bool ViewChecks(const ScenePoint& sp, const Rigid3d& cam_from_world, const Camera& camera, int level, double margin,
+                const VisualBAOptions& o) {
+  const Eigen::Vector3d centre = cam_from_world.OriginInSource();
+  const Eigen::Vector3d d = (sp.point - centre).normalized();
+  const Eigen::Vector3d z_axis = cam_from_world.rotation.conjugate() * Eigen::Vector3d::UnitZ();
+  if (std::abs(d.dot(z_axis)) <= o.alpha1 || std::abs(d.dot(sp.normal)) <= o.alpha2) return false;
+  const Eigen::Vector3d pc = cam_from_world * sp.point;
+  if (pc.z() < 0.3) return false;
+  const Eigen::Vector2d px = camera.ImgFromCam(pc) / std::pow(2.0, level);
+  const double w = camera.width / std::pow(2.0, level), h = camera.height / std::pow(2.0, level);
+  return px.x() > margin && px.y() > margin && px.x() < w - margin && px.y() < h - margin;
+}
+
+}  // namespace
+
+std::string VisualBAOptions::Check() const {
+  if (pyramid_levels < 1 || pyramid_levels > 6) return "pyramid_levels must be in [1, 6]";
+  if (outer_iterations < 1 || max_lm_iterations < 1) return "outer_iterations and max_lm_iterations must be >= 1";
+  if (patch_size < 3 || patch_size % 2 == 0) return "patch_size must be odd and >= 3";
+  if (grid_cell < 2) return "grid_cell must be >= 2";
+  if (window < 1) return "window must be >= 1";
+  for (double a : {alpha0, alpha1, alpha2}) {
+    if (!(a >= 0 && a < 1)) return "alpha0..alpha2 must be in [0, 1)";
+  }
+  if (!(alpha3 >= -1 && alpha3 < 1)) return "alpha3 must be in [-1, 1)";
+  if (loss != "huber" && loss != "cauchy" && loss != "none") return "loss must be huber, cauchy or none";
+  if (!(loss_scale > 0) || !(outlier_factor > 1)) return "loss_scale must be > 0 and outlier_factor > 1";
+  if (!(photometric_sigma > 0)) return "photometric_sigma must be positive";
+  if (!(prior_rotation_deg > 0) || !(prior_translation_m > 0)) return "prior sigmas must be positive";
+  return "";
+}
+
+bool MakeReferencePatch(const ScenePoint& sp, const Rigid3d& ref_from_world, const VisualFrames& frames, int level,
+                        int patch_size, ReferencePatch* patch) {
+  const Camera& camera = *frames.camera;
+  const double scale = std::pow(2.0, level);
+  const Eigen::Vector3d pc = ref_from_world * sp.point;
+  if (pc.z() < 0.3) return false;
+  const Eigen::Vector2d centre = camera.ImgFromCam(pc) / scale;
+  const FloatImage& image = frames.pyramids[sp.reference].Level(level);
+  const int r = patch_size / 2;
+  patch->rays.clear();
+  patch->colors.clear();
+  patch->point = sp.point;
+  patch->normal = sp.normal;
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      const Eigen::Vector2d u = centre + Eigen::Vector2d(dx, dy);
+      Eigen::Vector3d color;
+      if (!image.Sample(u.x(), u.y(), &color)) return false;
+      patch->rays.push_back(camera.CamFromImg(u * scale));
+      patch->colors.push_back(color);
+    }
+  }
+  return true;
+}
+
+double PatchNcc(const ReferencePatch& patch, const Rigid3d& ref_from_world, const Rigid3d& target_from_world,
+                const VisualFrames& frames, uint32_t target, int level) {
+  const FloatImage& image = frames.pyramids[target].Level(level);
+  std::vector<double> a, b;
+  for (size_t i = 0; i < patch.rays.size(); ++i) {
+    Eigen::Vector2d u;
+    Eigen::Vector3d value;
+    if (!WarpToTarget(patch, i, ref_from_world, target_from_world, *frames.camera, level, &u) ||
+        !image.Sample(u.x(), u.y(), &value)) {
+      return -1;
+    }
+    for (int c = 0; c < 3; ++c) a.push_back(patch.colors[i][c]), b.push_back(value[c]);
+  }
+  double ma = 0, mb = 0;
+  for (size_t k = 0; k < a.size(); ++k) ma += a[k], mb += b[k];
+  ma /= a.size(), mb /= b.size();
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t k = 0; k < a.size(); ++k) sab += (a[k] - ma) * (b[k] - mb), saa += (a[k] - ma) * (a[k] - ma), sbb += (b[k] - mb) * (b[k] - mb);
+  if (saa < 1e-9 || sbb < 1e-9) return -1;
+  return sab / std::sqrt(saa * sbb);
+}
+
+std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const std::vector<Rigid3d>& cam_from_world,
+                                            int level, const VisualBAOptions& o) {
+  const Camera& camera = *frames.camera;
+  const int n = static_cast<int>(cam_from_world.size());
+  const double scale = std::pow(2.0, level);
+  const double margin = o.patch_size / 2 + 2;
+  // Plane points per LiDAR scan.
+  std::unordered_map<uint32_t, std::vector<uint32_t>> by_scan;
+  for (size_t k = 0; k < frames.plane_points->size(); ++k) {
+    for (uint32_t s : (*frames.plane_points)[k].scans) by_scan[s].push_back(static_cast<uint32_t>(k));
+  }
+  std::vector<std::vector<ScenePoint>> per_frame(n);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < n; ++i) {
+    const FloatImage& image = frames.pyramids[i].Level(level);
+    const int w = image.width, h = image.height;
+    std::vector<uint32_t> candidates;
+    const int nl = static_cast<int>(frames.nearest_lidar[i]);
+    for (int s = nl - o.lidar_window; s <= nl + o.lidar_window; ++s) {
+      auto it = by_scan.find(static_cast<uint32_t>(s));
+      if (s >= 0 && it != by_scan.end()) candidates.insert(candidates.end(), it->second.begin(), it->second.end());
+    }
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    const Eigen::Vector3d centre = cam_from_world[i].OriginInSource();
+    struct Projected {
+      uint32_t id;
+      Eigen::Vector2d px;
+      double depth;
+    };
+    std::vector<Projected> projected;
+    // Occlusion: the nearest plane point per 2x2-pixel cell hides farther ones behind it.
+    const int zw = w / 2 + 1, zh = h / 2 + 1;
+    std::vector<float> zbuffer(size_t(zw) * zh, std::numeric_limits<float>::infinity());
+    for (uint32_t id : candidates) {
+      const PlanePoint& pp = (*frames.plane_points)[id];
+      const Eigen::Vector3d pc = cam_from_world[i] * pp.xyz;
+      if (pc.z() < 0.3) continue;
+      const Eigen::Vector2d px = camera.ImgFromCam(pc) / scale;
+      if (px.x() < margin || px.y() < margin || px.x() > w - margin || px.y() > h - margin) continue;
+      const Eigen::Vector3d view = pp.xyz - centre;
+      if (std::abs(pp.normal.dot(view)) / view.norm() <= o.alpha0) continue;  // eq. (2)
+      projected.push_back({id, px, pc.z()});
+      float& z = zbuffer[size_t(px.y() / 2) * zw + size_t(px.x() / 2)];
+      z = std::min(z, static_cast<float>(pc.z()));
+    }
+    const std::vector<float> dog = DogImage(image);
+    const int cells_x = (w + o.grid_cell - 1) / o.grid_cell;
+    // A patch must lie on its point's plane: every z-buffer cell under it holds LiDAR depth that
+    // agrees with the plane's depth along that cell's ray. DoG loves depth edges (an object's
+    // outline on its background), where a single-plane warp is wrong and would bias the poses.
+    const int reach = (o.patch_size / 2 + 1 + 1) / 2 + 1;  // patch half-size in z-buffer cells
+    auto on_one_plane = [&](const Projected& p) {
+      const PlanePoint& pp = (*frames.plane_points)[p.id];
+      const Eigen::Vector3d n_cam = cam_from_world[i].rotation * pp.normal;
+      const Eigen::Vector3d p_cam = cam_from_world[i] * pp.xyz;
+      const int cx = int(p.px.x() / 2), cy = int(p.px.y() / 2);
+      for (int dy = -reach; dy <= reach; ++dy) {
+        for (int dx = -reach; dx <= reach; ++dx) {
+          const int x = cx + dx, y = cy + dy;
+          if (x < 0 || y < 0 || x >= zw || y >= zh) return false;
+          const float z = zbuffer[size_t(y) * zw + x];
+          if (!std::isfinite(z)) continue;  // no LiDAR sample there: nothing to contradict
+          const Eigen::Vector3d ray = camera.CamFromImg(Eigen::Vector2d(2 * x + 1, 2 * y + 1) * scale);
+          const double denom = n_cam.dot(ray);
+          if (std::abs(denom) < 1e-6) return false;
+          const double z_plane = n_cam.dot(p_cam) / denom;
+          if (std::abs(z - z_plane) > 0.03 * z_plane + 0.05) return false;
+        }
+      }
+      return true;
+    };
+    std::map<int, std::pair<double, const Projected*>> best;
+    for (const Projected& p : projected) {
+      if (p.depth > 1.03 * zbuffer[size_t(p.px.y() / 2) * zw + size_t(p.px.x() / 2)] + 0.05) continue;
+      const double score = dog[size_t(p.px.y()) * w + size_t(p.px.x())];
+      if (score < o.min_dog_score) continue;
+      const int cell = int(p.px.y() / o.grid_cell) * cells_x + int(p.px.x() / o.grid_cell);
+      auto it = best.find(cell);
+      if (it != best.end() && score <= it->second.first) continue;
+      if (!on_one_plane(p)) continue;
+      best[cell] = {score, &p};
+    }
+    for (const auto& [cell, entry] : best) {
+      ScenePoint sp;
+      const PlanePoint& pp = (*frames.plane_points)[entry.second->id];
+      sp.point = pp.xyz;
+      sp.normal = pp.normal;
+      sp.reference = static_cast<uint32_t>(i);
+      sp.dog_score = entry.first;
+      per_frame[i].push_back(sp);
+    }
+  }
+  // Visibility: local window, then global points from the visibility voxel map.
+  std::vector<ScenePoint> points;
+  for (auto& v : per_frame) points.insert(points.end(), v.begin(), v.end());
+  std::vector<int> global_of_voxel;
+  if (o.global_points && frames.visibility != nullptr) {
+    std::unordered_map<uint64_t, std::pair<double, size_t>> best;
+    for (size_t k = 0; k < points.size(); ++k) {
+      const Eigen::Vector3d view = points[k].point - cam_from_world[points[k].reference].OriginInSource();
+      const double s = std::abs(points[k].normal.dot(view)) / view.squaredNorm();  // eq. (4)
+      const uint64_t key = frames.visibility->KeyOf(points[k].point);
+      auto it = best.find(key);
+      if (it == best.end() || s > it->second.first) best[key] = {s, k};
+    }
+    for (const auto& [key, entry] : best) points[entry.second].global = true;
+  }
+#pragma omp parallel for schedule(dynamic, 64)
+  for (long k = 0; k < static_cast<long>(points.size()); ++k) {
+    ScenePoint& sp = points[k];
+    ReferencePatch patch;
+    if (!MakeReferencePatch(sp, cam_from_world[sp.reference], frames, level, o.patch_size, &patch)) continue;
+    std::vector<uint32_t> candidates;
+    for (int t = int(sp.reference) - o.window; t <= int(sp.reference) + o.window; ++t) {
+      if (t >= 0 && t < n && t != int(sp.reference)) candidates.push_back(uint32_t(t));
+    }
+    if (sp.global) {
+      for (uint32_t t : frames.visibility->CamerasSeeing(sp.point)) {
+        if (std::abs(int(t) - int(sp.reference)) > o.window) candidates.push_back(t);
+      }
+    }
+    for (uint32_t t : candidates) {
+      if (!ViewChecks(sp, cam_from_world[t], camera, level, margin, o)) continue;
+      if (PatchNcc(patch, cam_from_world[sp.reference], cam_from_world[t], frames, t, level) <= o.alpha3) continue;
+      sp.targets.push_back(t);
+    }
+  }
+  std::vector<ScenePoint> kept;
+  for (ScenePoint& sp : points) {
+    if (!sp.targets.empty()) kept.push_back(std::move(sp));
+  }
+  return kept;
+}
+
+}  // namespace lvba

@@ -1,0 +1,260 @@
+#include "visual/visual_ba.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <omp.h>
+
+#include "util/progress.h"
+#include "visual/pose_manifold.h"
+
+namespace lvba {
+namespace {
+
+// Pose prior (COLMAP's pose-prior adjuster shape): the rotation and translation of cam_from_world
+// against the prior, whitened by sigmas. Autodiff: it is not the hot path.
+struct PosePriorCost {
+  PosePriorCost(const Rigid3d& prior, double sigma_rad, double sigma_m) : prior_(prior), sr_(sigma_rad), st_(sigma_m) {}
+  template <typename T>
+  bool operator()(const T* x, T* r) const {
+    // q * prior^-1 (Hamilton), Eigen order x y z w.
+    const T px = T(-prior_.rotation.x()), py = T(-prior_.rotation.y()), pz = T(-prior_.rotation.z()), pw = T(prior_.rotation.w());
+    const T qx = x[0], qy = x[1], qz = x[2], qw = x[3];
+    const T ex = qw * px + qx * pw + qy * pz - qz * py;
+    const T ey = qw * py - qx * pz + qy * pw + qz * px;
+    const T ez = qw * pz + qx * py - qy * px + qz * pw;
+    const T ew = qw * pw - qx * px - qy * py - qz * pz;
+    const T sign = ew < T(0) ? T(-1) : T(1);
+    r[0] = T(2) * sign * ex / T(sr_);
+    r[1] = T(2) * sign * ey / T(sr_);
+    r[2] = T(2) * sign * ez / T(sr_);
+    // Camera centre difference: translation error independent of the rotation error.
+    const T c[3] = {T(prior_.OriginInSource().x()), T(prior_.OriginInSource().y()), T(prior_.OriginInSource().z())};
+    // centre of x: -R^T t
+    const T t[3] = {x[4], x[5], x[6]};
+    T rt[3];
+    const T q_conj[4] = {-qx, -qy, -qz, qw};
+    // rotate t by q^-1
+    const T uvx = q_conj[1] * t[2] - q_conj[2] * t[1], uvy = q_conj[2] * t[0] - q_conj[0] * t[2], uvz = q_conj[0] * t[1] - q_conj[1] * t[0];
+    rt[0] = t[0] + T(2) * (q_conj[3] * uvx + q_conj[1] * uvz - q_conj[2] * uvy);
+    rt[1] = t[1] + T(2) * (q_conj[3] * uvy + q_conj[2] * uvx - q_conj[0] * uvz);
+    rt[2] = t[2] + T(2) * (q_conj[3] * uvz + q_conj[0] * uvy - q_conj[1] * uvx);
+    for (int k = 0; k < 3; ++k) r[3 + k] = (-rt[k] - c[k]) / T(st_);
+    return true;
+  }
+  Rigid3d prior_;
+  double sr_, st_;
+};
+
+ceres::LossFunction* MakeLoss(const VisualBAOptions& o, int residuals) {
+  // The scale is per residual; a patch block's squared norm adds `residuals` of them.
+  const double s = o.loss_scale * std::sqrt(double(residuals));
+  if (o.loss == "huber") return new ceres::HuberLoss(s);
+  if (o.loss == "cauchy") return new ceres::CauchyLoss(s);
+  return nullptr;
+}
+
+}  // namespace
+
+AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int level, const std::vector<Rigid3d>& priors,
+                                                Reconstruction* rec) const {
+  AdjusterReport report;
+  const size_t n = rec->Images().size();
+  std::vector<std::array<double, 7>> poses(n);
+  std::vector<double> exposures(n);
+  for (const auto& [id, image] : rec->Images()) {
+    PoseToBlock(image.cam_from_world, poses[id].data());
+    exposures[id] = image.exposure;
+  }
+  // Reference patches (colours fixed for this solve).
+  std::vector<std::pair<point3D_t, std::unique_ptr<ReferencePatch>>> patches;
+  for (const auto& [pid, point] : rec->Points3D()) {
+    if (point.track.size() < 2 || !point.normal) continue;
+    ScenePoint sp;
+    sp.point = point.xyz;
+    sp.normal = *point.normal;
+    sp.reference = point.track[0].image_id;
+    auto patch = std::make_unique<ReferencePatch>();
+    if (!MakeReferencePatch(sp, rec->GetImage(sp.reference).cam_from_world, frames, level, options_.patch_size, patch.get())) continue;
+    patches.emplace_back(pid, std::move(patch));
+  }
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  CamFromWorldManifold manifold;
+  struct Block {
+    ceres::ResidualBlockId id;
+    image_t ref, target;
+  };
+  std::vector<Block> blocks;
+  for (const auto& [pid, patch] : patches) {
+    const Point3D& point = rec->GetPoint3D(pid);
+    const image_t ref = point.track[0].image_id;
+    for (size_t k = 1; k < point.track.size(); ++k) {
+      const image_t target = point.track[k].image_id;
+      if (!config_.images.count(ref) || !config_.images.count(target)) continue;
+      auto* cost = new PhotometricCost(patch.get(), &frames.pyramids[target].Level(level), frames.camera, level,
+                                       options_.photometric_sigma);
+      const ceres::ResidualBlockId id = problem.AddResidualBlock(cost, MakeLoss(options_, cost->num_residuals()),
+                                                                 poses[ref].data(), poses[target].data(), &exposures[ref],
+                                                                 &exposures[target]);
+      blocks.push_back({id, ref, target});
+    }
+  }
+  report.residual_blocks = blocks.size();
+  report.blocks_per_image.assign(n, 0);
+  for (const Block& b : blocks) ++report.blocks_per_image[b.ref], ++report.blocks_per_image[b.target];
+  for (image_t id : config_.images) {
+    if (!problem.HasParameterBlock(poses[id].data())) continue;
+    problem.SetManifold(poses[id].data(), &manifold);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PosePriorCost, 6, 7>(new PosePriorCost(
+                                 priors[id], options_.prior_rotation_deg * M_PI / 180, options_.prior_translation_m)),
+                             nullptr, poses[id].data());
+    if (config_.constant_poses.count(id)) problem.SetParameterBlockConstant(poses[id].data());
+    if (config_.constant_exposures.count(id)) {
+      problem.SetParameterBlockConstant(&exposures[id]);
+    } else {
+      problem.SetParameterLowerBound(&exposures[id], 0, 0.05);
+      problem.SetParameterUpperBound(&exposures[id], 0, 20.0);
+    }
+  }
+  if (blocks.empty()) return report;
+  ceres::Solver::Options solver;
+  solver.minimizer_type = ceres::TRUST_REGION;
+  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver.linear_solver_type = n <= 150 ? ceres::DENSE_NORMAL_CHOLESKY : ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.max_num_iterations = options_.max_lm_iterations;
+  solver.num_threads = omp_get_max_threads();
+  solver.function_tolerance = 1e-7;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  report.initial_cost = summary.initial_cost;
+  report.iterations = summary.num_successful_steps;
+  // Outlier rejection: drop blocks far above the median residual and solve again.
+  std::vector<double> costs(blocks.size());
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    double c;
+    problem.EvaluateResidualBlock(blocks[b].id, false, &c, nullptr, nullptr);
+    costs[b] = c;
+  }
+  std::vector<double> sorted = costs;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double limit = options_.outlier_factor * options_.outlier_factor * sorted[sorted.size() / 2];
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    if (costs[b] > limit) {
+      problem.RemoveResidualBlock(blocks[b].id);
+      --report.blocks_per_image[blocks[b].ref], --report.blocks_per_image[blocks[b].target];
+      ++report.outlier_blocks;
+    }
+  }
+  if (report.outlier_blocks > 0) {
+    ceres::Solve(solver, &problem, &summary);
+    report.iterations += summary.num_successful_steps;
+  }
+  report.final_cost = summary.final_cost;
+  for (image_t id : config_.images) {
+    Image& image = rec->GetImage(id);
+    image.cam_from_world = BlockToPose(poses[id].data());
+    image.exposure = exposures[id];
+  }
+  return report;
+}
+
+Reconstruction ScenePointsToReconstruction(const std::vector<ScenePoint>& points, const Camera& camera,
+                                           const std::vector<Rigid3d>& cam_from_world, const std::vector<double>& exposures,
+                                           const std::vector<std::string>& names) {
+  Reconstruction rec;
+  Camera c = camera;
+  c.camera_id = 1;
+  rec.AddCamera(c);
+  for (size_t i = 0; i < cam_from_world.size(); ++i) {
+    Image image;
+    image.image_id = static_cast<image_t>(i);
+    image.name = names[i];
+    image.camera_id = 1;
+    image.cam_from_world = cam_from_world[i];
+    image.exposure = exposures[i];
+    rec.AddImage(image);
+  }
+  for (const ScenePoint& sp : points) {
+    Point3D point;
+    point.xyz = sp.point;
+    point.normal = sp.normal;
+    point.error = 0;
+    std::vector<uint32_t> frames = {sp.reference};
+    frames.insert(frames.end(), sp.targets.begin(), sp.targets.end());
+    for (uint32_t f : frames) {
+      Image& image = rec.GetImage(f);
+      Point2D p2;
+      p2.xy = camera.ImgFromCam(image.cam_from_world * sp.point);
+      point.track.push_back({f, static_cast<point2D_t>(image.points2D.size())});
+      image.points2D.push_back(p2);
+    }
+    rec.AddPoint3D(point);
+  }
+  return rec;
+}
+
+VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d>& initial,
+                           const std::vector<Rigid3d>& priors, const VisualBAOptions& options) {
+  VisualBAResult result;
+  const size_t n = initial.size();
+  result.cam_from_world = initial;
+  result.exposures.assign(n, 1.0);
+  std::vector<std::string> names(n);
+  for (size_t i = 0; i < n; ++i) names[i] = std::to_string(i);
+  VisualBAConfig config;
+  for (size_t i = 0; i < n; ++i) {
+    config.images.insert(static_cast<image_t>(i));
+    if (!options.estimate_exposure || i == 0) config.constant_exposures.insert(static_cast<image_t>(i));
+  }
+  const PhotometricBundleAdjuster adjuster(options, config);
+  const int top = std::min(options.pyramid_levels, frames.pyramids.empty() ? 1 : frames.pyramids[0].NumLevels()) - 1;
+  Progress progress("visual ba: level x outer iteration", size_t(top + 1) * options.outer_iterations);
+  bool first = true;
+  for (int level = top; level >= 0; --level) {
+    for (int outer = 0; outer < options.outer_iterations; ++outer) {
+      const std::vector<ScenePoint> points = GenerateScenePoints(frames, result.cam_from_world, level, options);
+      Reconstruction rec = ScenePointsToReconstruction(points, *frames.camera, result.cam_from_world, result.exposures, names);
+      const AdjusterReport report = adjuster.Solve(frames, level, priors, &rec);
+      if (first) result.initial_cost = report.initial_cost, first = false;
+      result.final_cost = report.final_cost;
+      result.iterations += report.iterations;
+      result.local_points = points.size();
+      result.global_points = std::count_if(points.begin(), points.end(), [](const ScenePoint& p) { return p.global; });
+      result.residual_blocks = report.residual_blocks - report.outlier_blocks;
+      for (const auto& [id, image] : rec.Images()) {
+        result.cam_from_world[id] = image.cam_from_world;
+        result.exposures[id] = image.exposure;
+      }
+      result.scene = std::move(rec);
+      progress.Tick();
+    }
+  }
+  // Guards: implausible motion or too few residuals keep the input pose.
+  const std::vector<size_t> blocks = [&] {
+    std::vector<size_t> b(n, 0);
+    for (const auto& [pid, point] : result.scene.Points3D()) {
+      for (const TrackElement& el : point.track) ++b[el.image_id];
+    }
+    return b;
+  }();
+  for (size_t i = 0; i < n; ++i) {
+    const double moved = TranslationDifference(result.cam_from_world[i].Inverse(), initial[i].Inverse());
+    const double turned = RotationDifferenceDeg(result.cam_from_world[i].rotation, initial[i].rotation);
+    if (moved > options.max_pose_change_m || turned > options.max_pose_change_deg ||
+        static_cast<int>(blocks[i]) < options.min_residuals_per_frame) {
+      result.cam_from_world[i] = initial[i];
+      result.flagged_frames.push_back(static_cast<uint32_t>(i));
+      result.warnings.push_back("visual ba: frame " + std::to_string(i) + " kept its input pose (moved " +
+                                std::to_string(moved) + " m / " + std::to_string(turned) + " deg, " +
+                                std::to_string(blocks[i]) + " observations)");
+    }
+  }
+  return result;
+}
+
+}  // namespace lvba

@@ -1,0 +1,74 @@
+#pragma once
+// Stage 2 of LVBA (paper Sec. II-C): photometric visual BA with the LiDAR prior, in COLMAP's shape.
+//
+//   VisualBAConfig            ~ colmap::BundleAdjustmentConfig: which images are in the problem,
+//                             which poses and exposures are constant. The LiDAR map fixes the pose
+//                             gauge (scene points are not parameters); the exposure gauge is the
+//                             first image's eps = 1 (Appendix A, eq. 7).
+//   PhotometricBundleAdjuster ~ colmap::BundleAdjuster: builds the Ceres problem from the
+//                             reconstruction (images = poses + exposures; points3D = scene points,
+//                             track[0] the reference frame, the rest targets), with PhotometricCost
+//                             where COLMAP puts its reprojection cost, plus one pose-prior block per
+//                             image (as COLMAP's pose-prior adjuster), and solves with LM.
+//   RunVisualBA               coarse to fine over the pyramid; at each level and outer iteration the
+//                             scene points, visibility and reference colours are regenerated with
+//                             the current poses.
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "scene/reconstruction.h"
+#include "visual/scene_points.h"
+#include "visual/visual_ba_options.h"
+
+namespace lvba {
+
+struct VisualBAConfig {
+  std::set<image_t> images;
+  std::set<image_t> constant_poses;
+  std::set<image_t> constant_exposures;
+};
+
+struct AdjusterReport {
+  double initial_cost = 0, final_cost = 0;
+  int iterations = 0;
+  size_t residual_blocks = 0, outlier_blocks = 0;
+  std::vector<size_t> blocks_per_image;  // indexed like the reconstruction's images, in id order
+};
+
+class PhotometricBundleAdjuster {
+ public:
+  PhotometricBundleAdjuster(const VisualBAOptions& options, const VisualBAConfig& config)
+      : options_(options), config_(config) {}
+  // Images are ids 0..n-1 matching frames.pyramids. `priors` are cam_from_world per image.
+  AdjusterReport Solve(const VisualFrames& frames, int level, const std::vector<Rigid3d>& priors,
+                       Reconstruction* reconstruction) const;
+
+ private:
+  VisualBAOptions options_;
+  VisualBAConfig config_;
+};
+
+struct VisualBAResult {
+  std::vector<Rigid3d> cam_from_world;  // per frame
+  std::vector<double> exposures;        // per frame, first = 1
+  Reconstruction scene;                 // the last level's scene points as points3D
+  size_t local_points = 0, global_points = 0, residual_blocks = 0;
+  int iterations = 0;
+  double initial_cost = 0, final_cost = 0;
+  std::vector<uint32_t> flagged_frames;  // kept their input pose (guard)
+  std::vector<std::string> warnings;
+};
+
+// `initial` and `priors`: cam_from_world per frame. Exposures start at 1.
+VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d>& initial,
+                           const std::vector<Rigid3d>& priors, const VisualBAOptions& options);
+
+// Scene points as COLMAP points3D: one image per frame (id = frame index), each observation a 2D
+// point at the projection (level 0), track = reference first, then targets.
+Reconstruction ScenePointsToReconstruction(const std::vector<ScenePoint>& points, const Camera& camera,
+                                           const std::vector<Rigid3d>& cam_from_world, const std::vector<double>& exposures,
+                                           const std::vector<std::string>& names);
+
+}  // namespace lvba

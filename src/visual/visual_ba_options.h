@@ -1,0 +1,43 @@
+#pragma once
+// Every threshold of the visual BA (paper Sec. II-C), with its default and meaning.
+
+#include <string>
+
+namespace lvba {
+
+struct VisualBAOptions {
+  int pyramid_levels = 3;          // coarse-to-fine levels (II-C-5); level 0 is full resolution
+  int outer_iterations = 2;        // per level: regenerate scene points, visibility, reference colours
+  int max_lm_iterations = 40;      // per outer iteration
+  // Gaussian blur (pixels of each level) of the pyramid images: without it bilinear interpolation
+  // of sharp texture biases sub-pixel alignment (measured: ~1 px at full resolution).
+  double image_blur_sigma = 1.0;
+  int patch_size = 5;              // N: patches are N x N pixels of the current level (odd)
+  int grid_cell = 16;              // scene point grid cell, pixels of the current level (II-C-1)
+  double min_dog_score = 1.0;      // DoG magnitude (8-bit levels) below which a cell gives no point
+  int lidar_window = 2;            // plane points from LiDAR frames within +-2 of the camera's nearest
+  double alpha0 = 0.3;             // eq. (2): |n^T (p - t_C)| / |p - t_C| for reference frames
+  double alpha1 = 0.5;             // eq. (3): |d^T z_C| (view direction vs optical axis)
+  double alpha2 = 0.3;             // eq. (3): |d^T n| (view direction vs surface normal)
+  double alpha3 = 0.5;             // eq. (3): NCC of reference and warped target patch
+  int window = 3;                  // local visibility: targets within +-3 frames (II-C-2)
+  bool global_points = true;       // II-C-3; --no-global-points is the paper's "w/o GSP"
+  bool estimate_exposure = true;   // Appendix A; --no-exposure is "w/o RET" (all eps = 1)
+  // Image noise (8-bit levels): photometric residuals are divided by it, so they and the pose
+  // prior are both in units of their standard deviation.
+  double photometric_sigma = 2.0;
+  std::string loss = "huber";      // huber | cauchy | none, on each patch's squared residual norm
+  double loss_scale = 3.0;         // in sigmas per residual (scaled by the patch's residual count)
+  double outlier_factor = 3.0;     // blocks with RMS above this times the median are dropped
+  // Pose prior towards world_from_lidar' * lidar_from_cam (COLMAP's pose-prior adjuster shape):
+  // keeps the nearly unobservable directions (a common roll on a straight drive) from creeping.
+  double prior_rotation_deg = 0.2;
+  double prior_translation_m = 0.02;
+  // Guards: a frame moving farther than this, or keeping fewer residual blocks, keeps its input.
+  double max_pose_change_m = 0.5, max_pose_change_deg = 5.0;
+  int min_residuals_per_frame = 10;
+
+  std::string Check() const;
+};
+
+}  // namespace lvba

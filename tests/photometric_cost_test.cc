@@ -1,0 +1,148 @@
+#include <gtest/gtest.h>
+
+#include <ceres/autodiff_cost_function.h>
+
+#include <random>
+
+#include "visual/photometric_cost.h"
+#include "visual/pose_manifold.h"
+
+namespace lvba {
+namespace {
+
+// A smooth synthetic image, so the bilinear interpolant is close to the function it samples.
+FloatImage SmoothImage(int w, int h, double phase) {
+  FloatImage image;
+  image.width = w, image.height = h;
+  image.rgb.resize(size_t(w) * h * 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        image.rgb[(size_t(y) * w + x) * 3 + c] =
+            static_cast<float>(120 + 60 * std::sin(0.11 * x + 0.07 * y + phase + c) + 30 * std::cos(0.05 * x * (c + 1) - 0.13 * y));
+      }
+  return image;
+}
+
+Camera TestCamera() {
+  Camera camera;
+  camera.camera_id = 1;
+  camera.model_id = CameraModelId::kPinhole;
+  camera.width = 320, camera.height = 240;
+  camera.params = {250, 250, 160, 120};
+  return camera;
+}
+
+struct PatchSetup {
+  Camera camera = TestCamera();
+  FloatImage target = SmoothImage(160, 120, 0.3);
+  ReferencePatch patch;
+  Rigid3d ref, tgt;
+};
+
+PatchSetup MakePatchSetup(std::mt19937* rng) {
+  PatchSetup s;
+  std::normal_distribution<double> n(0, 1);
+  s.ref = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * n(*rng), Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized())),
+                  Eigen::Vector3d(0.1 * n(*rng), 0.1 * n(*rng), 0.1 * n(*rng)));
+  s.tgt = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized())),
+                  Eigen::Vector3d(0.3, 0.05 * n(*rng), 0.1)) * s.ref;
+  // A plane 5 m ahead of the reference camera, tilted.
+  const Rigid3d world_from_ref = s.ref.Inverse();
+  s.patch.point = world_from_ref * Eigen::Vector3d(0.2, -0.1, 5.0);
+  s.patch.normal = (world_from_ref.rotation * Eigen::Vector3d(0.2, 0.1, -1.0)).normalized();
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      const Eigen::Vector2d u = s.camera.ImgFromCam(s.ref * s.patch.point) + 2.0 * Eigen::Vector2d(dx, dy);
+      s.patch.rays.push_back(s.camera.CamFromImg(u));
+      s.patch.colors.push_back(Eigen::Vector3d(100 + dx, 110 + dy, 120));
+    }
+  return s;
+}
+
+TEST(PhotometricCost, TangentJacobiansMatchNumericDifferences) {
+  std::mt19937 rng(7);
+  CamFromWorldManifold manifold;
+  for (int trial = 0; trial < 5; ++trial) {
+    PatchSetup s = MakePatchSetup(&rng);
+    PhotometricCost cost(&s.patch, &s.target, &s.camera, 1);
+    double ref[7], tgt[7], er = 0.8 + 0.1 * trial, et = 1.3 - 0.1 * trial;
+    PoseToBlock(s.ref, ref);
+    PoseToBlock(s.tgt, tgt);
+    const double* params[4] = {ref, tgt, &er, &et};
+    const int n = cost.num_residuals();
+    Eigen::VectorXd r0(n);
+    Eigen::MatrixXd d_ref, d_tgt;
+    Eigen::VectorXd d_er, d_et;
+    ASSERT_TRUE(cost.EvaluateTangent(params, r0.data(), &d_ref, &d_tgt, &d_er, &d_et));
+    const double h = 1e-6;
+    for (int pose = 0; pose < 2; ++pose) {
+      for (int k = 0; k < 6; ++k) {
+        double delta[6] = {0, 0, 0, 0, 0, 0};
+        double plus[7], minus[7];
+        delta[k] = h;
+        manifold.Plus(pose == 0 ? ref : tgt, delta, plus);
+        delta[k] = -h;
+        manifold.Plus(pose == 0 ? ref : tgt, delta, minus);
+        Eigen::VectorXd rp(n), rm(n);
+        const double* pp[4] = {pose == 0 ? plus : ref, pose == 1 ? plus : tgt, &er, &et};
+        const double* pm[4] = {pose == 0 ? minus : ref, pose == 1 ? minus : tgt, &er, &et};
+        cost.EvaluateTangent(pp, rp.data(), nullptr, nullptr, nullptr, nullptr);
+        cost.EvaluateTangent(pm, rm.data(), nullptr, nullptr, nullptr, nullptr);
+        const Eigen::VectorXd numeric = (rp - rm) / (2 * h);
+        const Eigen::VectorXd analytic = pose == 0 ? d_ref.col(k) : d_tgt.col(k);
+        EXPECT_LT((analytic - numeric).norm(), 1e-4 * (1 + numeric.norm())) << "trial " << trial << " pose " << pose << " k " << k;
+      }
+    }
+    for (int e = 0; e < 2; ++e) {
+      double erp = er, etp = et, erm = er, etm = et;
+      (e == 0 ? erp : etp) += h;
+      (e == 0 ? erm : etm) -= h;
+      Eigen::VectorXd rp(n), rm(n);
+      const double* pp[4] = {ref, tgt, &erp, &etp};
+      const double* pm[4] = {ref, tgt, &erm, &etm};
+      cost.EvaluateTangent(pp, rp.data(), nullptr, nullptr, nullptr, nullptr);
+      cost.EvaluateTangent(pm, rm.data(), nullptr, nullptr, nullptr, nullptr);
+      const Eigen::VectorXd numeric = (rp - rm) / (2 * h);
+      EXPECT_LT(((e == 0 ? d_er : d_et) - numeric).norm(), 1e-5 * (1 + numeric.norm())) << "exposure " << e;
+    }
+    // Ambient Jacobians (what Ceres sees) times the manifold's PlusJacobian give the tangent ones.
+    std::vector<double> j0(n * 7), j1(n * 7), j2(n), j3(n);
+    double* jac[4] = {j0.data(), j1.data(), j2.data(), j3.data()};
+    Eigen::VectorXd r(n);
+    ASSERT_TRUE(cost.Evaluate(params, r.data(), jac));
+    double plus_jacobian[42];
+    manifold.PlusJacobian(ref, plus_jacobian);
+    const Eigen::MatrixXd via_ambient = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>>(j0.data(), n, 7) *
+                                        Eigen::Map<Eigen::Matrix<double, 7, 6, Eigen::RowMajor>>(plus_jacobian);
+    EXPECT_LT((via_ambient - d_ref).norm(), 1e-9 * (1 + d_ref.norm()));
+  }
+}
+
+TEST(PhotometricCost, HomographyIsIdentityForOneFrameAndMatchesPointProjection) {
+  std::mt19937 rng(8);
+  PatchSetup s = MakePatchSetup(&rng);
+  const Eigen::Matrix3d k = s.camera.CalibrationMatrix();
+  Eigen::Matrix3d h = PlaneHomography(k, s.ref, s.ref, s.patch.point, s.patch.normal);
+  h /= h(2, 2);
+  EXPECT_LT((h - Eigen::Matrix3d::Identity()).norm(), 1e-9);
+  h = PlaneHomography(k, s.ref, s.tgt, s.patch.point, s.patch.normal);
+  for (size_t i = 0; i < s.patch.rays.size(); ++i) {
+    // Warp through the plane (ray-plane intersection) = homography = projection of the plane point.
+    Eigen::Vector2d warped;
+    ASSERT_TRUE(WarpToTarget(s.patch, i, s.ref, s.tgt, s.camera, 0, &warped));
+    const Eigen::Vector3d ref_pixel = k * s.patch.rays[i];
+    const Eigen::Vector3d hu = h * ref_pixel;
+    EXPECT_LT((hu.hnormalized() - warped).norm(), 1e-6);
+    // The 3D point on the plane along the reference ray, projected directly.
+    const Rigid3d world_from_ref = s.ref.Inverse();
+    const Eigen::Vector3d d = world_from_ref.rotation * s.patch.rays[i];
+    const Eigen::Vector3d c = world_from_ref.translation;
+    const Eigen::Vector3d x = c + s.patch.normal.dot(s.patch.point - c) / s.patch.normal.dot(d) * d;
+    EXPECT_NEAR(s.patch.normal.dot(x - s.patch.point), 0, 1e-9);
+    EXPECT_LT((s.camera.ImgFromCam(s.tgt * x) - warped).norm(), 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace lvba
