@@ -2,14 +2,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "geometry/rigid3.h"
+
 namespace lvba {
 namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 PointCluster Merge(const std::vector<PointCluster>& clusters) {
   PointCluster total;
@@ -47,7 +43,7 @@ PlaneCostDerivatives PlaneCostWithDerivatives(const std::vector<PointCluster>& w
   out.cost = n * std::max(0.0, lambda[0]);
   out.gradient.assign(m, Eigen::Matrix<double, 6, 1>::Zero());
   out.hessian.assign(m, std::vector<Eigen::Matrix<double, 6, 6>>(m, Eigen::Matrix<double, 6, 6>::Zero()));
-  const Eigen::Matrix3d ux = Skew(u);
+  const Eigen::Matrix3d ux = SkewSymmetric(u);
   std::vector<Eigen::Matrix<double, 6, 1>> b(m), g1(m), g2(m);
   for (size_t j = 0; j < m; ++j) {
     const PointCluster& c = world_clusters[j];

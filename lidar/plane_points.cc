@@ -1,5 +1,7 @@
 #include "lidar/plane_points.h"
 
+#include "geometry/voxel_key.h"
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <map>
@@ -29,13 +31,12 @@ std::vector<PlanePoint> ExtractPlanePoints(const std::vector<PlaneVoxel>& voxels
       int count = 0;
       std::set<uint32_t> scans;
     };
-    std::map<std::tuple<int64_t, int64_t, int64_t>, Cell> cells;
+    std::map<VoxelKey, Cell> cells;
     for (size_t k = 0; k < voxel.scans.size(); ++k) {
       const uint32_t scan = voxel.scans[k];
       for (uint32_t i : voxel.points[k]) {
         const Eigen::Vector3d p = world_from_scan[scan] * scans[scan][i];
-        Cell& c = cells[{int64_t(std::floor(p.x() / spacing)), int64_t(std::floor(p.y() / spacing)),
-                         int64_t(std::floor(p.z() / spacing))}];
+        Cell& c = cells[VoxelKeyOf(p, spacing)];
         c.sum += p;
         ++c.count;
         c.scans.insert(scan);

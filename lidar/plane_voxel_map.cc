@@ -1,5 +1,7 @@
 #include "lidar/plane_voxel_map.h"
 
+#include "geometry/voxel_key.h"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -8,18 +10,6 @@
 
 namespace lvba {
 namespace {
-
-struct Key {
-  int64_t x, y, z;
-  bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
-  bool operator<(const Key& o) const { return std::tie(x, y, z) < std::tie(o.x, o.y, o.z); }
-};
-struct KeyHash {
-  size_t operator()(const Key& k) const { return size_t(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL); }
-};
-Key KeyOf(const Eigen::Vector3d& p, double size) {
-  return {int64_t(std::floor(p.x() / size)), int64_t(std::floor(p.y() / size)), int64_t(std::floor(p.z() / size))};
-}
 
 struct PointRef {
   uint32_t scan, index;
@@ -86,22 +76,22 @@ std::vector<PlaneVoxel> BuildPlaneVoxels(const std::vector<std::vector<Eigen::Ve
   std::vector<size_t> offsets(scans.size() + 1, 0);
   for (size_t j = 0; j < scans.size(); ++j) offsets[j + 1] = offsets[j] + scans[j].size();
   std::vector<Eigen::Vector3d> world(offsets.back());
-  std::unordered_map<Key, std::vector<PointRef>, KeyHash> roots;
+  std::unordered_map<VoxelKey, std::vector<PointRef>, VoxelKeyHash> roots;
   for (size_t j = 0; j < scans.size(); ++j) {
     for (size_t i = 0; i < scans[j].size(); ++i) {
       const Eigen::Vector3d p = world_from_scan[j] * scans[j][i];
       world[offsets[j] + i] = p;
-      roots[KeyOf(p, options.root_voxel_size)].push_back({uint32_t(j), uint32_t(i)});
+      roots[VoxelKeyOf(p, options.root_voxel_size)].push_back({uint32_t(j), uint32_t(i)});
     }
   }
   // Sorted keys: the voxel list (and so the BA's summation order) is deterministic.
-  std::vector<std::pair<Key, std::vector<PointRef>>> sorted(std::make_move_iterator(roots.begin()),
+  std::vector<std::pair<VoxelKey, std::vector<PointRef>>> sorted(std::make_move_iterator(roots.begin()),
                                                            std::make_move_iterator(roots.end()));
   std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<std::vector<PlaneVoxel>> per_root(sorted.size());
 #pragma omp parallel for schedule(dynamic, 64)
   for (long r = 0; r < static_cast<long>(sorted.size()); ++r) {
-    const Key& k = sorted[r].first;
+    const VoxelKey& k = sorted[r].first;
     const Eigen::Vector3d center = (Eigen::Vector3d(k.x, k.y, k.z) + Eigen::Vector3d::Constant(0.5)) * options.root_voxel_size;
     Cut(scans, world, offsets, std::move(sorted[r].second), center, options.root_voxel_size, 0, options,
         &per_root[r]);
@@ -114,10 +104,10 @@ std::vector<PlaneVoxel> BuildPlaneVoxels(const std::vector<std::vector<Eigen::Ve
 }
 
 std::vector<Eigen::Vector3d> DownsampleVoxelGrid(const std::vector<Eigen::Vector3d>& points, double cell) {
-  std::unordered_map<Key, std::pair<Eigen::Vector3d, int>, KeyHash> cells;
-  std::vector<Key> order;
+  std::unordered_map<VoxelKey, std::pair<Eigen::Vector3d, int>, VoxelKeyHash> cells;
+  std::vector<VoxelKey> order;
   for (const Eigen::Vector3d& p : points) {
-    const Key k = KeyOf(p, cell);
+    const VoxelKey k = VoxelKeyOf(p, cell);
     auto [it, inserted] = cells.try_emplace(k, Eigen::Vector3d::Zero(), 0);
     if (inserted) order.push_back(k);
     it->second.first += p;
@@ -125,7 +115,7 @@ std::vector<Eigen::Vector3d> DownsampleVoxelGrid(const std::vector<Eigen::Vector
   }
   std::vector<Eigen::Vector3d> out;
   out.reserve(order.size());
-  for (const Key& k : order) {
+  for (const VoxelKey& k : order) {
     const auto& [sum, count] = cells.at(k);
     out.push_back(sum / count);
   }

@@ -55,7 +55,7 @@ target_link_libraries(lvba_evaluation PUBLIC lvba_core lvba_dataset PRIVATE lvba
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 # Image pyramids (core types only, no OpenCV).
-target_sources(lvba_image PRIVATE image/image_pyramid.cc)
+target_sources(lvba_image PRIVATE image/image_pyramid.cc image/gaussian_blur.cc)
 
 # Stage 2: photometric visual BA (scene points, visibility, cost, adjuster, coarse to fine).
 add_library(lvba_visual

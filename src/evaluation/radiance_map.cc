@@ -4,6 +4,7 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "geometry/voxel_key.h"
 #include "image/image_io.h"
 #include "lidar/scan_io.h"
 #include "util/nearest_in_time.h"
@@ -12,16 +13,6 @@
 namespace lvba {
 namespace {
 
-struct VoxelKey {
-  int64_t x, y, z;
-  bool operator==(const VoxelKey& o) const { return x == o.x && y == o.y && z == o.z; }
-  bool operator<(const VoxelKey& o) const { return std::tie(x, y, z) < std::tie(o.x, o.y, o.z); }
-};
-struct VoxelKeyHash {
-  size_t operator()(const VoxelKey& k) const {
-    return static_cast<size_t>(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
-  }
-};
 struct ColouredPoint {
   VoxelKey key;
   Eigen::Vector3d xyz;
@@ -63,9 +54,7 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
       Eigen::Vector3f rgb;
       if (!SampleBilinear(image, px.x(), px.y(), &rgb)) continue;
       const Eigen::Vector3d world = world_from_lidar[s] * p.Position();
-      const VoxelKey key{static_cast<int64_t>(std::floor(world.x() / options.voxel_size)),
-                         static_cast<int64_t>(std::floor(world.y() / options.voxel_size)),
-                         static_cast<int64_t>(std::floor(world.z() / options.voxel_size))};
+      const VoxelKey key = VoxelKeyOf(world, options.voxel_size);
       out.push_back({key, world, rgb.cast<double>() / exposures[c]});
     }
     progress.Tick();

@@ -45,6 +45,13 @@ Rigid3d operator*(const Rigid3d& c_from_b, const Rigid3d& b_from_a);
 // sensor position, so the path between two poses is a straight segment.
 Rigid3d InterpolateRigid3d(const Rigid3d& a, const Rigid3d& b, double s);
 
+// [v]x, the cross-product matrix: [v]x w = v x w.
+inline Eigen::Matrix3d SkewSymmetric(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
 // Rotation angle of a.rotation^-1 * b.rotation in degrees, and distance of the translations.
 double RotationDifferenceDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 double TranslationDifference(const Rigid3d& a, const Rigid3d& b);

@@ -1,5 +1,7 @@
 #include "image/image_pyramid.h"
 
+#include "image/gaussian_blur.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -22,34 +24,6 @@ bool FloatImage::Sample(double x, double y, Eigen::Vector3d* value, Eigen::Vecto
   }
   return true;
 }
-
-namespace {
-
-void GaussianBlur(FloatImage* image, double sigma) {
-  const int r = static_cast<int>(std::ceil(3 * sigma));
-  std::vector<float> kernel(2 * r + 1);
-  float sum = 0;
-  for (int i = -r; i <= r; ++i) sum += kernel[i + r] = std::exp(-i * i / (2 * sigma * sigma));
-  for (float& v : kernel) v /= sum;
-  const int w = image->width, h = image->height;
-  std::vector<float> tmp(image->rgb.size());
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c) {
-        float s = 0;
-        for (int i = -r; i <= r; ++i) s += kernel[i + r] * image->rgb[(size_t(y) * w + std::clamp(x + i, 0, w - 1)) * 3 + c];
-        tmp[(size_t(y) * w + x) * 3 + c] = s;
-      }
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c) {
-        float s = 0;
-        for (int i = -r; i <= r; ++i) s += kernel[i + r] * tmp[(size_t(std::clamp(y + i, 0, h - 1)) * w + x) * 3 + c];
-        image->rgb[(size_t(y) * w + x) * 3 + c] = s;
-      }
-}
-
-}  // namespace
 
 ImagePyramid::ImagePyramid(const ImageRgb8& image, int levels, double blur_sigma) {
   FloatImage base;
@@ -74,7 +48,7 @@ ImagePyramid::ImagePyramid(const ImageRgb8& image, int levels, double blur_sigma
     levels_.push_back(std::move(next));
   }
   if (blur_sigma > 0) {
-    for (FloatImage& level : levels_) GaussianBlur(&level, blur_sigma);
+    for (FloatImage& level : levels_) GaussianBlurInPlace(&level.rgb, level.width, level.height, 3, blur_sigma);
   }
 }
 

@@ -4,17 +4,9 @@
 
 #include "visual/pose_manifold.h"
 
+#include "geometry/rigid3.h"
+
 namespace lvba {
-namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
-}  // namespace
-
 void PoseToBlock(const Rigid3d& p, double* b) {
   b[0] = p.rotation.x(), b[1] = p.rotation.y(), b[2] = p.rotation.z(), b[3] = p.rotation.w();
   b[4] = p.translation.x(), b[5] = p.translation.y(), b[6] = p.translation.z();
@@ -44,7 +36,7 @@ bool WarpToTarget(const ReferencePatch& patch, size_t i, const Rigid3d& ref_from
   d_proj *= scale;
   if (d_target != nullptr) {
     // Target: X_t <- Exp(phi) X_t + rho.
-    d_target->leftCols<3>() = -d_proj * Skew(in_target);
+    d_target->leftCols<3>() = -d_proj * SkewSymmetric(in_target);
     d_target->rightCols<3>() = d_proj;
   }
   if (d_ref != nullptr) {
@@ -54,7 +46,7 @@ bool WarpToTarget(const ReferencePatch& patch, size_t i, const Rigid3d& ref_from
     const Eigen::Matrix3d m = Eigen::Matrix3d::Identity() - d * patch.normal.transpose() / nd;
     const Eigen::Matrix3d r_t = target_from_world.rotation.toRotationMatrix();
     const Eigen::Matrix<double, 2, 3> d_world = d_proj * r_t;
-    d_ref->leftCols<3>() = d_world * (s * m * r_ref.transpose() * Skew(x));
+    d_ref->leftCols<3>() = d_world * (s * m * r_ref.transpose() * SkewSymmetric(x));
     d_ref->rightCols<3>() = d_world * (-m * r_ref.transpose());
   }
   return true;

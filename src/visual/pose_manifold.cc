@@ -2,14 +2,10 @@
 
 #include <Eigen/Geometry>
 
+#include "geometry/rigid3.h"
+
 namespace lvba {
 namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 Eigen::Quaterniond ExpSO3(const Eigen::Vector3d& phi) {
   const double angle = phi.norm();
@@ -23,9 +19,9 @@ Eigen::Matrix<double, 7, 6> PlusJacobianAt(const double* x) {
   const double qw = x[3];
   const Eigen::Vector3d t(x[4], x[5], x[6]);
   Eigen::Matrix<double, 7, 6> p = Eigen::Matrix<double, 7, 6>::Zero();
-  p.block<3, 3>(0, 0) = 0.5 * (qw * Eigen::Matrix3d::Identity() - Skew(qv));
+  p.block<3, 3>(0, 0) = 0.5 * (qw * Eigen::Matrix3d::Identity() - SkewSymmetric(qv));
   p.block<1, 3>(3, 0) = -0.5 * qv.transpose();
-  p.block<3, 3>(4, 0) = -Skew(t);
+  p.block<3, 3>(4, 0) = -SkewSymmetric(t);
   p.block<3, 3>(4, 3) = Eigen::Matrix3d::Identity();
   return p;
 }

@@ -1,5 +1,7 @@
 #include "visual/scene_points.h"
 
+#include "image/gaussian_blur.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -16,24 +18,8 @@ std::vector<float> DogImage(const FloatImage& image) {
     grey[k] = 0.299f * image.rgb[3 * k] + 0.587f * image.rgb[3 * k + 1] + 0.114f * image.rgb[3 * k + 2];
   }
   auto blur = [&](double sigma) {
-    const int r = static_cast<int>(std::ceil(3 * sigma));
-    std::vector<float> kernel(2 * r + 1);
-    float sum = 0;
-    for (int i = -r; i <= r; ++i) sum += kernel[i + r] = std::exp(-i * i / (2 * sigma * sigma));
-    for (float& v : kernel) v /= sum;
-    std::vector<float> tmp(grey.size()), out(grey.size());
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        float s = 0;
-        for (int i = -r; i <= r; ++i) s += kernel[i + r] * grey[size_t(y) * w + std::clamp(x + i, 0, w - 1)];
-        tmp[size_t(y) * w + x] = s;
-      }
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        float s = 0;
-        for (int i = -r; i <= r; ++i) s += kernel[i + r] * tmp[size_t(std::clamp(y + i, 0, h - 1)) * w + x];
-        out[size_t(y) * w + x] = s;
-      }
+    std::vector<float> out = grey;
+    GaussianBlurInPlace(&out, w, h, 1, sigma);
     return out;
   };
   const std::vector<float> a = blur(1.0), b = blur(2.0);
