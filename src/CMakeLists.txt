@@ -7,6 +7,8 @@ add_library(lvba_core
   util/file_list.cc
   util/progress.cc
   util/atomic_directory.cc
+  util/peak_memory.cc
+  util/run_log.cc
   geometry/rigid3.cc
   geometry/timed_pose.cc
   camera/camera_model.cc
@@ -60,22 +62,33 @@ target_sources(lvba_image PRIVATE image/image_pyramid.cc image/gaussian_blur.cc)
 # Stage 2: photometric visual BA (scene points, visibility, cost, adjuster, coarse to fine).
 add_library(lvba_visual
   visual/photometric_cost.cc
+  visual/plane_support.cc
   visual/pose_manifold.cc
+  visual/pose_prior.cc
   visual/scene_points.cc
   visual/visual_ba.cc
+  visual/visual_ba_options.cc
 )
 target_link_libraries(lvba_visual PUBLIC lvba_core lvba_lidar lvba_image Ceres::ceres PRIVATE OpenMP::OpenMP_CXX)
 
 # Pipeline stages on a Dataset.
 add_library(lvba_pipeline
   pipeline/lidar_stage.cc
+  pipeline/pipeline.cc
+  pipeline/run_config.cc
+  pipeline/run_options.cc
+  pipeline/run_outputs.cc
+  pipeline/run_report.cc
   pipeline/visual_stage.cc
 )
-target_link_libraries(lvba_pipeline PUBLIC lvba_core lvba_dataset lvba_lidar lvba_visual PRIVATE lvba_image OpenMP::OpenMP_CXX)
+target_link_libraries(lvba_pipeline PUBLIC lvba_core lvba_dataset lvba_lidar lvba_visual lvba_evaluation PRIVATE lvba_image
+                      lvba_colmap_io yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 # The command-line front end; main.cc only dispatches.
 add_library(lvba_cli
   cli/commands.cc
+  cli/dataset_args.cc
+  cli/run_commands.cc
 )
 target_link_libraries(lvba_cli PUBLIC lvba_core lvba_colmap_io lvba_dataset lvba_simulator lvba_evaluation lvba_pipeline
-                      nlohmann_json::nlohmann_json CLI11::CLI11)
+                      nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX)

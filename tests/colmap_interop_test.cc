@@ -16,6 +16,7 @@
 #include "colmap_io/model_io.h"
 #include "colmap_io/model_text.h"
 #include "colmap_io/project_ini.h"
+#include "colmap_io/two_view_geometry.h"
 #include "support/random_reconstruction.h"
 #include "support/run_command.h"
 #include "support/temp_dir.h"
@@ -196,18 +197,7 @@ TriangulationScene MakeTriangulationScene(const std::string& dir) {
         auto it = in_b.find(scene.keypoint_to_point[{ia.image_id, r}]);
         if (it != in_b.end()) matches.push_back({r, it->second});
       }
-      TwoViewGeometry geometry;
-      geometry.config = TwoViewConfig::kCalibrated;
-      const Rigid3d b_from_a = ib.cam_from_world * ia.cam_from_world.Inverse();
-      geometry.qvec = b_from_a.rotation;
-      geometry.tvec = b_from_a.translation.normalized();
-      Eigen::Matrix3d tx;
-      tx << 0, -geometry.tvec.z(), geometry.tvec.y(), geometry.tvec.z(), 0, -geometry.tvec.x(),
-          -geometry.tvec.y(), geometry.tvec.x(), 0;
-      geometry.E = tx * b_from_a.rotation.toRotationMatrix();
-      const Eigen::Matrix3d k_inv = camera.CalibrationMatrix().inverse();
-      geometry.F = k_inv.transpose() * geometry.E * k_inv;
-      geometry.inlier_matches = matches;
+      const TwoViewGeometry geometry = CalibratedTwoViewGeometry(camera, ia.cam_from_world, camera, ib.cam_from_world, matches);
       db.WriteMatches(ia.image_id, ib.image_id, matches);
       db.WriteTwoViewGeometry(ia.image_id, ib.image_id, geometry);
     }
@@ -252,13 +242,6 @@ TEST_F(ColmapInterop, PointTriangulatorAcceptsOurDatabaseAndModel) {
   }
 }
 
-double ParseAnalyzerValue(const std::string& output, const std::string& key) {
-  const std::regex re(key + ":\\s*([0-9.eE+-]+)");
-  std::smatch m;
-  if (!std::regex_search(output, m, re)) return -1;
-  return std::stod(m[1]);
-}
-
 TEST_F(ColmapInterop, ModelAnalyzerReportsTheNumbersWeWrote) {
   TempDir dir;
   testing::RandomReconstructionOptions options;
@@ -267,12 +250,12 @@ TEST_F(ColmapInterop, ModelAnalyzerReportsTheNumbersWeWrote) {
   WriteModel(dir / "m", rec, ModelFormat::kBinary);
   const auto result = Colmap("model_analyzer --path " + dir / "m");
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  EXPECT_EQ(ParseAnalyzerValue(result.output, "Cameras"), rec.Cameras().size()) << result.output;
-  EXPECT_EQ(ParseAnalyzerValue(result.output, "Images"), rec.Images().size()) << result.output;
-  EXPECT_EQ(ParseAnalyzerValue(result.output, "Registered images"), rec.Images().size());
-  EXPECT_EQ(ParseAnalyzerValue(result.output, "Points"), rec.Points3D().size());
-  EXPECT_EQ(ParseAnalyzerValue(result.output, "Observations"), rec.NumObservations());
-  EXPECT_NEAR(ParseAnalyzerValue(result.output, "Mean track length"), rec.MeanTrackLength(), 1e-5);
+  EXPECT_EQ(testing::ColmapAnalyzerValue(result.output, "Cameras"), rec.Cameras().size()) << result.output;
+  EXPECT_EQ(testing::ColmapAnalyzerValue(result.output, "Images"), rec.Images().size()) << result.output;
+  EXPECT_EQ(testing::ColmapAnalyzerValue(result.output, "Registered images"), rec.Images().size());
+  EXPECT_EQ(testing::ColmapAnalyzerValue(result.output, "Points"), rec.Points3D().size());
+  EXPECT_EQ(testing::ColmapAnalyzerValue(result.output, "Observations"), rec.NumObservations());
+  EXPECT_NEAR(testing::ColmapAnalyzerValue(result.output, "Mean track length"), rec.MeanTrackLength(), 1e-5);
 }
 
 // `colmap gui --project_path project.ini` must accept every key we write (COLMAP rejects unknown

@@ -8,6 +8,8 @@
 #include <map>
 #include <memory>
 
+#include "cli/dataset_args.h"
+#include "cli/run_commands.h"
 #include "colmap_io/model_io.h"
 #include "dataset/dataset_loader.h"
 #include "evaluation/evaluator.h"
@@ -108,23 +110,6 @@ void AddSimulate(CLI::App* app) {
     std::cout << "simulate: " << summary.images << " images, " << summary.lidar_points << " LiDAR points -> "
               << opt->out << "\n";
   });
-}
-
-// The dataset options every command that reads a dataset shares.
-struct DatasetArgs {
-  std::string dir, frames;
-  DatasetLoadOptions load;
-};
-void AddDatasetOptions(CLI::App* cmd, DatasetArgs* args) {
-  cmd->add_option("--dataset", args->dir, "dataset folder")->required();
-  cmd->add_option("--format", args->load.format, "auto, folder, kitti_raw or kitti_odometry")->capture_default_str();
-  cmd->add_option("--frames", args->frames, "camera frame range a:b (b exclusive)");
-  cmd->add_option("--initial-poses", args->load.initial_poses, "kitti_odometry: TUM world_from_lidar initial poses");
-  cmd->add_flag("!--no-keyframes", args->load.select_keyframes, "keep every camera frame in the range");
-}
-Dataset LoadFromArgs(DatasetArgs* args) {
-  if (!args->frames.empty()) ParseFrameRange(args->frames, &args->load);
-  return LoadDataset(args->dir, args->load);
 }
 
 void AddInspect(CLI::App* app) {
@@ -267,6 +252,9 @@ int RunCommandLine(int argc, char** argv) {
   AddInspect(&app);
   AddEval(&app);
   AddLidarBA(&app);
+  AddRun(&app);
+  AddDemo(&app);
+  AddDefaultConfig(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

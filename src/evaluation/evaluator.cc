@@ -187,7 +187,7 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
 
 std::string EvaluationSummaryJson(const EvaluationResult& result) { return SummaryObject(result).dump(); }
 
-void WriteEvaluationReport(const std::string& path, const EvaluationResult& r) {
+std::string EvaluationReportJson(const EvaluationResult& r) {
   nlohmann::json j;
   j["summary"] = SummaryObject(r);
   nlohmann::json images = nlohmann::json::array();
@@ -203,8 +203,12 @@ void WriteEvaluationReport(const std::string& path, const EvaluationResult& r) {
   }
   if (r.exposure_errors) j["exposure_errors"] = StatsJson(*r.exposure_errors);
   j["timings"] = {{"colourise_s", r.colourise_seconds}, {"render_s", r.render_seconds}};
+  return j.dump();
+}
+
+void WriteEvaluationReport(const std::string& path, const EvaluationResult& r) {
   AtomicFile file(path, false);
-  file.stream() << j.dump(2) << "\n";
+  file.stream() << nlohmann::json::parse(EvaluationReportJson(r)).dump(2) << "\n";
   file.Commit();
 }
 

@@ -65,6 +65,8 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
 // report.json: {"summary": {psnr, ssim, coverage, n_images}, "images": [...], "map": {...},
 // "pose_errors": {...}, "exposure_errors": {...}, "timings": {...}}. Non-finite numbers are null.
 void WriteEvaluationReport(const std::string& path, const EvaluationResult& result);
+// The same object as JSON text (run reports embed it).
+std::string EvaluationReportJson(const EvaluationResult& result);
 // The "summary" object alone, as JSON text (run reports embed it).
 std::string EvaluationSummaryJson(const EvaluationResult& result);
 

@@ -61,7 +61,7 @@ ImageRgb8 Render(const Scene& scene, const Camera& camera, const Rigid3d& world_
   ImageRgb8 image(static_cast<int>(camera.width), static_cast<int>(camera.height));
   const Eigen::Vector3d origin = world_from_cam.translation;
   const Eigen::Matrix3d rotation = world_from_cam.rotation.toRotationMatrix();
-  const double offsets[2] = {0.25, 0.75};
+  const double offsets[4] = {0.125, 0.375, 0.625, 0.875};
 #pragma omp parallel for schedule(dynamic, 4)
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
@@ -76,7 +76,7 @@ ImageRgb8 Render(const Scene& scene, const Camera& camera, const Rigid3d& world_
       uint8_t* px = image.At(x, y);
       for (int c = 0; c < 3; ++c) {
         const uint64_t index = (uint64_t(y) * image.width + x) * 3 + c;
-        const double value = exposure * sum[c] / 4.0 * 255.0 + noise_sigma * Gaussian(seed, 1000 + frame, index);
+        const double value = exposure * sum[c] / 16.0 * 255.0 + noise_sigma * Gaussian(seed, 1000 + frame, index);
         px[c] = static_cast<uint8_t>(std::clamp(std::lround(value), 0l, 255l));
       }
     }

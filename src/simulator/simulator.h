@@ -3,7 +3,7 @@
 // format with ground truth (gt/lidar_poses.txt, gt/camera_poses.txt, gt/exposures.txt).
 //
 // What is simulated, and how the initial (front-end) poses are made wrong:
-//   images     ray cast through the same surfaces the LiDAR samples, 2x2 supersampled, bilinear
+//   images     ray cast through the same surfaces the LiDAR samples, 4x4 supersampled, bilinear
 //              texture lookup, times the frame's exposure, plus Gaussian noise, 8-bit quantised
 //   scans      instantaneous (no motion distortion), range noise along the beam, intensity from
 //              the surface albedo; written as KITTI .bin in the LiDAR frame

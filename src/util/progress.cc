@@ -10,6 +10,7 @@ std::atomic<bool> g_quiet{false};
 }
 
 void Progress::SetQuiet(bool quiet) { g_quiet = quiet; }
+bool Progress::IsQuiet() { return g_quiet; }
 
 Progress::Progress(std::string stage, size_t total, bool quiet)
     : stage_(std::move(stage)),

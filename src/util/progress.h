@@ -18,6 +18,7 @@ class Progress {
 
   // Global switch for --quiet.
   static void SetQuiet(bool quiet);
+  static bool IsQuiet();
 
  private:
   void Print(size_t done, bool final);

@@ -1,6 +1,7 @@
 #include "visual/scene_points.h"
 
 #include "image/gaussian_blur.h"
+#include "visual/plane_support.h"
 
 #include <algorithm>
 #include <cmath>
@@ -43,23 +44,6 @@ bool ViewChecks(const ScenePoint& sp, const Rigid3d& cam_from_world, const Camer
 }
 
 }  // namespace
-
-std::string VisualBAOptions::Check() const {
-  if (pyramid_levels < 1 || pyramid_levels > 6) return "pyramid_levels must be in [1, 6]";
-  if (outer_iterations < 1 || max_lm_iterations < 1) return "outer_iterations and max_lm_iterations must be >= 1";
-  if (patch_size < 3 || patch_size % 2 == 0) return "patch_size must be odd and >= 3";
-  if (grid_cell < 2) return "grid_cell must be >= 2";
-  if (window < 1) return "window must be >= 1";
-  for (double a : {alpha0, alpha1, alpha2}) {
-    if (!(a >= 0 && a < 1)) return "alpha0..alpha2 must be in [0, 1)";
-  }
-  if (!(alpha3 >= -1 && alpha3 < 1)) return "alpha3 must be in [-1, 1)";
-  if (loss != "huber" && loss != "cauchy" && loss != "none") return "loss must be huber, cauchy or none";
-  if (!(loss_scale > 0) || !(outlier_factor > 1)) return "loss_scale must be > 0 and outlier_factor > 1";
-  if (!(photometric_sigma > 0)) return "photometric_sigma must be positive";
-  if (!(prior_rotation_deg > 0) || !(prior_translation_m > 0)) return "prior sigmas must be positive";
-  return "";
-}
 
 bool MakeReferencePatch(const ScenePoint& sp, const Rigid3d& ref_from_world, const VisualFrames& frames, int level,
                         int patch_size, ReferencePatch* patch) {
@@ -119,6 +103,7 @@ std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const st
   for (size_t k = 0; k < frames.plane_points->size(); ++k) {
     for (uint32_t s : (*frames.plane_points)[k].scans) by_scan[s].push_back(static_cast<uint32_t>(k));
   }
+  const PlaneSupport support(*frames.plane_points, o.support_radius);
   std::vector<std::vector<ScenePoint>> per_frame(n);
 #pragma omp parallel for schedule(dynamic, 1)
   for (int i = 0; i < n; ++i) {
@@ -176,6 +161,21 @@ std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const st
           if (std::abs(denom) < 1e-6) return false;
           const double z_plane = n_cam.dot(p_cam) / denom;
           if (std::abs(z - z_plane) > 0.03 * z_plane + 0.05) return false;
+        }
+      }
+      // The patch's outline (corners and edge midpoints) must be on mapped plane, not sky.
+      const double edge = o.patch_size / 2 + 0.5;
+      const Eigen::Vector3d centre_world = cam_from_world[i].OriginInSource();
+      const Eigen::Matrix3d world_from_cam_rotation = cam_from_world[i].rotation.conjugate().toRotationMatrix();
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0) continue;
+          const Eigen::Vector2d spot_px = p.px + edge * Eigen::Vector2d(dx, dy);
+          const Eigen::Vector3d ray = world_from_cam_rotation * camera.CamFromImg(spot_px * scale);
+          const double denom = pp.normal.dot(ray);
+          if (std::abs(denom) < 1e-6) return false;
+          const double t = pp.normal.dot(pp.xyz - centre_world) / denom;
+          if (!(t > 0) || !support.Supports(centre_world + t * ray, pp.xyz, pp.normal)) return false;
         }
       }
       return true;

@@ -9,44 +9,10 @@
 
 #include "util/progress.h"
 #include "visual/pose_manifold.h"
+#include "visual/pose_prior.h"
 
 namespace lvba {
 namespace {
-
-// Pose prior (COLMAP's pose-prior adjuster shape): the rotation and translation of cam_from_world
-// against the prior, whitened by sigmas. Autodiff: it is not the hot path.
-struct PosePriorCost {
-  PosePriorCost(const Rigid3d& prior, double sigma_rad, double sigma_m) : prior_(prior), sr_(sigma_rad), st_(sigma_m) {}
-  template <typename T>
-  bool operator()(const T* x, T* r) const {
-    // q * prior^-1 (Hamilton), Eigen order x y z w.
-    const T px = T(-prior_.rotation.x()), py = T(-prior_.rotation.y()), pz = T(-prior_.rotation.z()), pw = T(prior_.rotation.w());
-    const T qx = x[0], qy = x[1], qz = x[2], qw = x[3];
-    const T ex = qw * px + qx * pw + qy * pz - qz * py;
-    const T ey = qw * py - qx * pz + qy * pw + qz * px;
-    const T ez = qw * pz + qx * py - qy * px + qz * pw;
-    const T ew = qw * pw - qx * px - qy * py - qz * pz;
-    const T sign = ew < T(0) ? T(-1) : T(1);
-    r[0] = T(2) * sign * ex / T(sr_);
-    r[1] = T(2) * sign * ey / T(sr_);
-    r[2] = T(2) * sign * ez / T(sr_);
-    // Camera centre difference: translation error independent of the rotation error.
-    const T c[3] = {T(prior_.OriginInSource().x()), T(prior_.OriginInSource().y()), T(prior_.OriginInSource().z())};
-    // centre of x: -R^T t
-    const T t[3] = {x[4], x[5], x[6]};
-    T rt[3];
-    const T q_conj[4] = {-qx, -qy, -qz, qw};
-    // rotate t by q^-1
-    const T uvx = q_conj[1] * t[2] - q_conj[2] * t[1], uvy = q_conj[2] * t[0] - q_conj[0] * t[2], uvz = q_conj[0] * t[1] - q_conj[1] * t[0];
-    rt[0] = t[0] + T(2) * (q_conj[3] * uvx + q_conj[1] * uvz - q_conj[2] * uvy);
-    rt[1] = t[1] + T(2) * (q_conj[3] * uvy + q_conj[2] * uvx - q_conj[0] * uvz);
-    rt[2] = t[2] + T(2) * (q_conj[3] * uvz + q_conj[0] * uvy - q_conj[1] * uvx);
-    for (int k = 0; k < 3; ++k) r[3 + k] = (-rt[k] - c[k]) / T(st_);
-    return true;
-  }
-  Rigid3d prior_;
-  double sr_, st_;
-};
 
 ceres::LossFunction* MakeLoss(const VisualBAOptions& o, int residuals) {
   // The scale is per residual; a patch block's squared norm adds `residuals` of them.
@@ -59,7 +25,7 @@ ceres::LossFunction* MakeLoss(const VisualBAOptions& o, int residuals) {
 }  // namespace
 
 AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int level, const std::vector<Rigid3d>& priors,
-                                                Reconstruction* rec) const {
+                                                Reconstruction* rec, Rigid3d* prior_correction) const {
   AdjusterReport report;
   const size_t n = rec->Images().size();
   std::vector<std::array<double, 7>> poses(n);
@@ -106,12 +72,14 @@ AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int 
   report.residual_blocks = blocks.size();
   report.blocks_per_image.assign(n, 0);
   for (const Block& b : blocks) ++report.blocks_per_image[b.ref], ++report.blocks_per_image[b.target];
+  std::array<double, 7> correction;
+  PoseToBlock(*prior_correction, correction.data());
   for (image_t id : config_.images) {
     if (!problem.HasParameterBlock(poses[id].data())) continue;
     problem.SetManifold(poses[id].data(), &manifold);
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PosePriorCost, 6, 7>(new PosePriorCost(
-                                 priors[id], options_.prior_rotation_deg * M_PI / 180, options_.prior_translation_m)),
-                             nullptr, poses[id].data());
+    problem.AddResidualBlock(
+        MakeCorrectedPosePriorCost(priors[id], options_.prior_rotation_deg * M_PI / 180, options_.prior_translation_m),
+        nullptr, poses[id].data(), correction.data());
     if (config_.constant_poses.count(id)) problem.SetParameterBlockConstant(poses[id].data());
     if (config_.constant_exposures.count(id)) {
       problem.SetParameterBlockConstant(&exposures[id]);
@@ -120,11 +88,23 @@ AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int 
       problem.SetParameterUpperBound(&exposures[id], 0, 20.0);
     }
   }
+  if (problem.HasParameterBlock(correction.data())) {
+    problem.SetManifold(correction.data(), &manifold);
+    if (options_.estimate_extrinsic_correction) {
+      problem.AddResidualBlock(
+          MakeCorrectionPriorCost(options_.extrinsic_prior_deg * M_PI / 180, options_.extrinsic_prior_m), nullptr,
+          correction.data());
+    } else {
+      problem.SetParameterBlockConstant(correction.data());
+    }
+  }
   if (blocks.empty()) return report;
   ceres::Solver::Options solver;
   solver.minimizer_type = ceres::TRUST_REGION;
   solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver.linear_solver_type = n <= 150 ? ceres::DENSE_NORMAL_CHOLESKY : ceres::SPARSE_NORMAL_CHOLESKY;
+  // Sparse even for few images: a dense solver would store the Jacobian densely (residuals x all
+  // pose parameters), gigabytes for a few dozen frames.
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   solver.max_num_iterations = options_.max_lm_iterations;
   solver.num_threads = omp_get_max_threads();
   solver.function_tolerance = 1e-7;
@@ -155,6 +135,7 @@ AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int 
     report.iterations += summary.num_successful_steps;
   }
   report.final_cost = summary.final_cost;
+  *prior_correction = BlockToPose(correction.data());
   for (image_t id : config_.images) {
     Image& image = rec->GetImage(id);
     image.cam_from_world = BlockToPose(poses[id].data());
@@ -219,7 +200,7 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
     for (int outer = 0; outer < options.outer_iterations; ++outer) {
       const std::vector<ScenePoint> points = GenerateScenePoints(frames, result.cam_from_world, level, options);
       Reconstruction rec = ScenePointsToReconstruction(points, *frames.camera, result.cam_from_world, result.exposures, names);
-      const AdjusterReport report = adjuster.Solve(frames, level, priors, &rec);
+      const AdjusterReport report = adjuster.Solve(frames, level, priors, &rec, &result.prior_correction);
       if (first) result.initial_cost = report.initial_cost, first = false;
       result.final_cost = report.final_cost;
       result.iterations += report.iterations;

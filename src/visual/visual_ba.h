@@ -41,9 +41,10 @@ class PhotometricBundleAdjuster {
  public:
   PhotometricBundleAdjuster(const VisualBAOptions& options, const VisualBAConfig& config)
       : options_(options), config_(config) {}
-  // Images are ids 0..n-1 matching frames.pyramids. `priors` are cam_from_world per image.
+  // Images are ids 0..n-1 matching frames.pyramids. `priors` are cam_from_world per image;
+  // `prior_correction` (in/out) the shared correction D of pose_prior.h.
   AdjusterReport Solve(const VisualFrames& frames, int level, const std::vector<Rigid3d>& priors,
-                       Reconstruction* reconstruction) const;
+                       Reconstruction* reconstruction, Rigid3d* prior_correction) const;
 
  private:
   VisualBAOptions options_;
@@ -53,6 +54,8 @@ class PhotometricBundleAdjuster {
 struct VisualBAResult {
   std::vector<Rigid3d> cam_from_world;  // per frame
   std::vector<double> exposures;        // per frame, first = 1
+  // Estimated D = cam_from_cam' of the priors: lidar_from_cam' = lidar_from_cam * D^-1.
+  Rigid3d prior_correction;
   Reconstruction scene;                 // the last level's scene points as points3D
   size_t local_points = 0, global_points = 0, residual_blocks = 0;
   int iterations = 0;

@@ -16,6 +16,9 @@ struct VisualBAOptions {
   int grid_cell = 16;              // scene point grid cell, pixels of the current level (II-C-1)
   double min_dog_score = 1.0;      // DoG magnitude (8-bit levels) below which a cell gives no point
   int lidar_window = 2;            // plane points from LiDAR frames within +-2 of the camera's nearest
+  // A patch's outline must have LiDAR plane points (same plane) within this distance (m): no
+  // patches half on sky or round a corner. About twice the plane point spacing.
+  double support_radius = 0.25;
   double alpha0 = 0.3;             // eq. (2): |n^T (p - t_C)| / |p - t_C| for reference frames
   double alpha1 = 0.5;             // eq. (3): |d^T z_C| (view direction vs optical axis)
   double alpha2 = 0.3;             // eq. (3): |d^T n| (view direction vs surface normal)
@@ -33,6 +36,13 @@ struct VisualBAOptions {
   // keeps the nearly unobservable directions (a common roll on a straight drive) from creeping.
   double prior_rotation_deg = 0.2;
   double prior_translation_m = 0.02;
+  // One rigid correction shared by all priors (pose_prior.h) absorbs an error of lidar_from_cam;
+  // its own prior is the extrinsic's calibration uncertainty. Rotation errors of a degree are
+  // common and photometrically well observed; a common camera translation along the road is
+  // nearly unobservable photometrically (README, Visual BA), so translation stays tight.
+  bool estimate_extrinsic_correction = true;
+  double extrinsic_prior_deg = 3.0;
+  double extrinsic_prior_m = 0.01;
   // Guards: a frame moving farther than this, or keeping fewer residual blocks, keeps its input.
   double max_pose_change_m = 0.5, max_pose_change_deg = 5.0;
   int min_residuals_per_frame = 10;

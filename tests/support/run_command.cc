@@ -1,5 +1,7 @@
 #include "support/run_command.h"
 
+#include <regex>
+
 #include <sys/wait.h>
 
 #include <array>
@@ -20,5 +22,12 @@ CommandResult RunCommand(const std::string& command) {
 }
 
 bool ColmapAvailable() { return RunCommand("command -v colmap").exit_code == 0; }
+
+double ColmapAnalyzerValue(const std::string& output, const std::string& key) {
+  const std::regex re(key + ":\\s*([0-9.eE+-]+)");
+  std::smatch m;
+  if (!std::regex_search(output, m, re)) return -1;
+  return std::stod(m[1]);
+}
 
 }  // namespace lvba::testing

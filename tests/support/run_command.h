@@ -13,5 +13,7 @@ struct CommandResult {
 CommandResult RunCommand(const std::string& command);
 // True when `colmap` is on PATH (scripts/setup.sh installs it).
 bool ColmapAvailable();
+// A number from `colmap model_analyzer` output ("Points: 123"); -1 when the key is missing.
+double ColmapAnalyzerValue(const std::string& output, const std::string& key);
 
 }  // namespace lvba::testing

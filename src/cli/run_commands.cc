@@ -1,0 +1,184 @@
+#include "cli/run_commands.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli/dataset_args.h"
+#include "pipeline/pipeline.h"
+#include "pipeline/run_config.h"
+#include "simulator/simulator.h"
+#include "util/error.h"
+#include "util/progress.h"
+
+namespace lvba {
+
+namespace {
+
+// Switches shared by run and demo, applied over the config file.
+struct RunSwitches {
+  std::string config;
+  bool no_global_points = false, no_exposure = false, skip_lidar_ba = false, skip_visual_ba = false, no_eval = false;
+  int threads = 0;
+  bool quiet = false;
+};
+
+void AddRunSwitches(CLI::App* cmd, RunSwitches* s) {
+  cmd->add_option("--config", s->config, "YAML config (see `lvba default-config` for every key and default)");
+  cmd->add_flag("--no-global-points", s->no_global_points, "no global scene points (the paper's w/o GSP ablation)");
+  cmd->add_flag("--no-exposure", s->no_exposure, "no relative exposure times, all eps = 1 (w/o RET ablation)");
+  cmd->add_flag("--skip-lidar-ba", s->skip_lidar_ba, "keep the input LiDAR poses");
+  cmd->add_flag("--skip-visual-ba", s->skip_visual_ba, "stop after the LiDAR stage");
+  cmd->add_flag("--no-eval", s->no_eval, "skip the before/after colorize-and-render evaluation");
+  cmd->add_option("--threads", s->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--quiet", s->quiet, "no progress or log lines on stderr (OUT/lvba.log still has them)");
+}
+
+RunOptions OptionsFrom(const RunSwitches& s) {
+  RunOptions o;
+  if (!s.config.empty()) ApplyConfigFile(s.config, &o);
+  if (s.no_global_points) o.visual.global_points = false;
+  if (s.no_exposure) o.visual.estimate_exposure = false;
+  if (s.skip_lidar_ba) o.lidar.skip_ba = true;
+  if (s.skip_visual_ba) o.skip_visual_ba = true;
+  if (s.no_eval) o.evaluate = false;
+  if (s.threads > 0) omp_set_num_threads(s.threads);
+  Progress::SetQuiet(s.quiet);
+  const std::string problem = o.Check();
+  if (!problem.empty()) throw OptionError(problem);
+  return o;
+}
+
+std::string Cell(const std::optional<EvaluationResult>& r, const char* what) {
+  if (!r) return "-";
+  char text[32];
+  const std::string w = what;
+  if (w == "psnr") std::snprintf(text, sizeof(text), "%.2f", r->psnr);
+  if (w == "ssim") std::snprintf(text, sizeof(text), "%.4f", r->ssim);
+  if (w == "coverage") std::snprintf(text, sizeof(text), "%.3f", r->coverage);
+  if (w == "t") {
+    if (!r->pose_errors) return "-";
+    std::snprintf(text, sizeof(text), "%.2f", 100 * r->pose_errors->translation_raw.median);
+  }
+  if (w == "r") {
+    if (!r->pose_errors) return "-";
+    std::snprintf(text, sizeof(text), "%.3f", r->pose_errors->rotation_raw_deg.median);
+  }
+  if (w == "eps") {
+    if (!r->exposure_errors) return "-";
+    std::snprintf(text, sizeof(text), "%.2f", 100 * r->exposure_errors->median);
+  }
+  return text;
+}
+
+void PrintTable(const RunResult& r) {
+  std::printf("\n%-34s %12s %15s %12s\n", "", "input", "after LiDAR BA", "final");
+  const struct {
+    const char* label;
+    const char* key;
+  } rows[] = {{"PSNR (dB)", "psnr"},
+              {"SSIM", "ssim"},
+              {"coverage", "coverage"},
+              {"camera error, median (cm)", "t"},
+              {"camera error, median (deg)", "r"},
+              {"exposure error, median (%)", "eps"}};
+  for (const auto& row : rows) {
+    std::printf("%-34s %12s %15s %12s\n", row.label, Cell(r.initial, row.key).c_str(),
+                Cell(r.after_lidar_ba, row.key).c_str(), Cell(r.final, row.key).c_str());
+  }
+  std::printf("\n");
+}
+
+void PrintWhere(const std::string& out) {
+  std::printf("outputs in %s:\n"
+              "  sparse/0/        COLMAP model (.bin + .txt): refined poses, scene points with tracks\n"
+              "  database.db      COLMAP database (cameras, images with input priors, keypoints, matches)\n"
+              "  project.ini      colmap gui --project_path %s/project.ini\n"
+              "  map_rgb.ply      coloured map (exposure-compensated), with plane normals\n"
+              "  poses/           TUM camera_poses.txt and lidar_poses.txt; exposures.txt\n"
+              "  report.json      metrics before/after, counts, timings; lvba.log the run's log\n",
+              out.c_str(), out.c_str());
+}
+
+}  // namespace
+
+void AddRun(CLI::App* app) {
+  auto* cmd = app->add_subcommand(
+      "run", "The whole pipeline: LiDAR BA -> camera pose update (eq. 1) -> photometric visual BA -> COLMAP model, "
+             "database, coloured map, poses, exposures, report.json");
+  struct Options {
+    DatasetArgs data;
+    RunSwitches switches;
+    std::string out;
+  };
+  auto opt = std::make_shared<Options>();
+  AddDatasetOptions(cmd, &opt->data);
+  AddRunSwitches(cmd, &opt->switches);
+  cmd->add_option("--out", opt->out, "output folder (replaced atomically on success)")->required();
+  cmd->callback([opt] {
+    const RunOptions options = OptionsFrom(opt->switches);
+    const Dataset dataset = LoadFromArgs(&opt->data);
+    const nlohmann::json inputs = {{"dataset", std::filesystem::absolute(opt->data.dir).string()},
+                                   {"format", dataset.format},
+                                   {"frames", opt->data.frames},
+                                   {"config", opt->switches.config}};
+    const RunResult r = RunPipeline(dataset, options, opt->out, inputs.dump());
+    PrintTable(r);
+    PrintWhere(opt->out);
+  });
+}
+
+void AddDemo(CLI::App* app) {
+  auto* cmd = app->add_subcommand(
+      "demo", "Simulate a street recording with rough poses and varying exposure (no data needed), run the whole "
+              "pipeline on it and print the before/after table");
+  struct Options {
+    RunSwitches switches;
+    std::string out = "demo_out";
+    SimulatorOptions sim;
+  };
+  auto opt = std::make_shared<Options>();
+  SimulatorOptions& s = opt->sim;
+  // A front-end-like start: drifting LiDAR poses, camera poses off by centimetres and tenths of a
+  // degree, exposure varying by +-30 %. Small enough to finish in a few minutes on 2 cores.
+  s.frames = 24;
+  s.width = 480, s.height = 360;
+  s.pose_noise_m = 0.05, s.pose_noise_deg = 0.5;
+  s.lidar_drift_m = 0.01, s.lidar_drift_deg = 0.05;
+  s.exposure_min = 0.7, s.exposure_max = 1.3;
+  AddRunSwitches(cmd, &opt->switches);
+  cmd->add_option("--out", opt->out, "output folder; the simulated recording goes to OUT/dataset")->capture_default_str();
+  cmd->add_option("--frames", s.frames, "simulated frames")->capture_default_str();
+  cmd->add_option("--seed", s.seed, "simulator seed")->capture_default_str();
+  cmd->callback([opt] {
+    const RunOptions options = OptionsFrom(opt->switches);
+    const std::string dataset_dir = opt->out + "/dataset";
+    std::filesystem::create_directories(opt->out);
+    Simulate(opt->sim, dataset_dir);
+    DatasetLoadOptions load;
+    load.select_keyframes = false;
+    const Dataset dataset = LoadDataset(dataset_dir, load);
+    const nlohmann::json inputs = {{"dataset", std::filesystem::absolute(dataset_dir).string()},
+                                   {"format", dataset.format},
+                                   {"simulated", true},
+                                   {"config", opt->switches.config}};
+    const RunResult r = RunPipeline(dataset, options, opt->out + "/run", inputs.dump());
+    std::printf("demo: %zu simulated frames (%dx%d), ground truth in %s/gt\n", dataset.camera_frames.size(),
+                opt->sim.width, opt->sim.height, dataset_dir.c_str());
+    PrintTable(r);
+    PrintWhere(opt->out + "/run");
+  });
+}
+
+void AddDefaultConfig(CLI::App* app) {
+  auto* cmd = app->add_subcommand("default-config",
+                                  "Print every `lvba run` config key with its default and meaning (a valid YAML config)");
+  cmd->callback([] { std::cout << ConfigToYaml(RunOptions()); });
+}
+
+}  // namespace lvba

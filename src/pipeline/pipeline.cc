@@ -1,0 +1,156 @@
+#include "pipeline/pipeline.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "pipeline/run_report.h"
+#include "pipeline/visual_stage.h"
+#include "util/atomic_directory.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "util/peak_memory.h"
+#include "util/progress.h"
+#include "util/run_log.h"
+
+namespace lvba {
+
+namespace {
+
+class StageClock {
+ public:
+  StageClock(std::string stage, RunResult* result, RunLog* log)
+      : stage_(std::move(stage)), result_(result), log_(log), start_(std::chrono::steady_clock::now()) {
+    log_->Info(stage_ + ": start");
+  }
+  ~StageClock() {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    result_->timings.push_back({stage_, s});
+    char line[160];
+    std::snprintf(line, sizeof(line), "%s: done in %.1f s (peak memory %.0f MiB)", stage_.c_str(), s, PeakResidentMiB());
+    log_->Info(line);
+  }
+
+ private:
+  std::string stage_;
+  RunResult* result_;
+  RunLog* log_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+EvaluationResult EvaluatePoses(const Dataset& d, const std::vector<Rigid3d>& world_from_lidar,
+                               const std::vector<Rigid3d>& world_from_cam, const std::vector<double>& exposures,
+                               const EvaluationOptions& options, const std::string& label, RunLog* log) {
+  EvaluationInput input = InputFromDataset(d);
+  input.world_from_lidar = world_from_lidar;
+  input.world_from_cam = world_from_cam;
+  input.exposures = exposures;
+  EvaluationOptions o = options;
+  o.render.voxel_size = o.map.voxel_size;
+  EvaluationResult r = Evaluate(input, o);
+  char line[200];
+  std::snprintf(line, sizeof(line), "eval %s: PSNR %.3f dB, SSIM %.4f, coverage %.3f over %zu images", label.c_str(),
+                r.psnr, r.ssim, r.coverage, r.images.size());
+  log->Info(line);
+  return r;
+}
+
+}  // namespace
+
+RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::string& out_dir,
+                      const std::string& inputs_json) {
+  const std::string problem = options.Check();
+  if (!problem.empty()) throw OptionError(problem);
+  // Created first: an unwritable output folder fails before any work is done.
+  AtomicDirectory out(out_dir);
+  RunLog log(Progress::IsQuiet());
+  RunResult result;
+  log.Info("dataset: " + d.format + ", " + std::to_string(d.camera_frames.size()) + " camera frames, " +
+           std::to_string(d.lidar_frames.size()) + " LiDAR frames");
+  for (const std::string& w : d.warnings) log.Warn(w), result.warnings.push_back(w);
+
+  std::vector<Rigid3d> input_lidar, input_cam;
+  for (const LidarFrame& f : d.lidar_frames) input_lidar.push_back(f.world_from_lidar);
+  for (const CameraFrame& f : d.camera_frames) input_cam.push_back(f.world_from_cam);
+  const std::vector<double> ones(d.camera_frames.size(), 1.0);
+  if (options.evaluate) {
+    StageClock clock("evaluate input poses", &result, &log);
+    result.initial = EvaluatePoses(d, input_lidar, input_cam, ones, options.evaluation, "input", &log);
+  }
+
+  LidarStageResult lidar;
+  {
+    StageClock clock(options.lidar.skip_ba ? "lidar stage (BA skipped)" : "lidar stage", &result, &log);
+    lidar = RunLidarStage(d, options.lidar);
+  }
+  for (const std::string& w : lidar.warnings) log.Warn(w), result.warnings.push_back(w);
+  result.plane_voxels = lidar.ba.plane_voxels;
+  result.plane_points = lidar.plane_points.size();
+  result.lidar_lm_iterations = lidar.ba.lm_iterations;
+  result.world_from_lidar = lidar.world_from_lidar;
+  result.world_from_cam = lidar.world_from_cam;
+  result.exposures = ones;
+  if (options.evaluate && !options.lidar.skip_ba) {
+    StageClock clock("evaluate after LiDAR BA", &result, &log);
+    result.after_lidar_ba =
+        EvaluatePoses(d, lidar.world_from_lidar, lidar.world_from_cam, ones, options.evaluation, "after LiDAR BA", &log);
+  }
+
+  std::optional<VisualStageResult> visual;
+  if (!options.skip_visual_ba) {
+    {
+      StageClock clock("visual stage", &result, &log);
+      visual = RunVisualStage(d, lidar, options.visual);
+    }
+    for (const std::string& w : visual->ba.warnings) log.Warn(w), result.warnings.push_back(w);
+    result.world_from_cam = visual->world_from_cam;
+    result.exposures = visual->exposures;
+    result.local_points = visual->ba.local_points;
+    result.global_points = visual->ba.global_points;
+    result.residual_blocks = visual->ba.residual_blocks;
+    result.visual_lm_iterations = visual->ba.iterations;
+    result.flagged_frames = visual->ba.flagged_frames;
+    result.extrinsic_correction = visual->ba.prior_correction;
+    result.refined_lidar_from_cam = d.rig.lidar_from_cam * visual->ba.prior_correction.Inverse();
+    char line[160];
+    std::snprintf(line, sizeof(line), "visual ba: extrinsic correction %.3f deg, %.4f m",
+                  RotationDifferenceDeg(result.extrinsic_correction.rotation, Eigen::Quaterniond::Identity()),
+                  result.extrinsic_correction.translation.norm());
+    log.Info(line);
+    if (options.evaluate) {
+      StageClock clock("evaluate final poses", &result, &log);
+      result.final = EvaluatePoses(d, result.world_from_lidar, result.world_from_cam, result.exposures,
+                                   options.evaluation, "final", &log);
+    }
+  } else if (result.after_lidar_ba) {
+    result.final = result.after_lidar_ba;
+  } else if (result.initial && options.lidar.skip_ba) {
+    result.final = result.initial;
+  }
+
+  {
+    StageClock clock("write outputs", &result, &log);
+    RunProducts products;
+    products.dataset = &d;
+    products.world_from_lidar = result.world_from_lidar;
+    products.world_from_cam = result.world_from_cam;
+    products.exposures = result.exposures;
+    products.scene = visual ? &visual->ba.scene : nullptr;
+    products.plane_points = &lidar.plane_points;
+    products.map = options.evaluation.map;
+    products.write_pcd = options.write_pcd;
+    result.counts = WriteRunOutputs(products, out.path(), out_dir);
+  }
+  result.peak_rss_mib = PeakResidentMiB();
+  {
+    AtomicFile report(out.path() + "/report.json", false);
+    report.stream() << RunReportJson(result, options, inputs_json) << "\n";
+    report.Commit();
+  }
+  log.Info("outputs: " + std::to_string(result.counts.images) + " images, " + std::to_string(result.counts.points3D) +
+           " points3D, " + std::to_string(result.counts.observations) + " observations -> " + out_dir);
+  log.WriteTo(out.path() + "/lvba.log");
+  out.Commit();
+  return result;
+}
+
+}  // namespace lvba

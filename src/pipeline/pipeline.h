@@ -1,0 +1,43 @@
+#pragma once
+// `lvba run`: LiDAR BA -> camera pose update (eq. 1) -> visual BA (coarse to fine) -> outputs
+// (run_outputs.h) -> colorize-and-render evaluation of the input, after-LiDAR-BA and final poses
+// -> report.json and lvba.log. Everything is built in a temporary sibling of the output folder
+// and swapped in at the end, so a failed run leaves an earlier good output untouched.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dataset/dataset.h"
+#include "evaluation/evaluator.h"
+#include "pipeline/run_options.h"
+#include "pipeline/run_outputs.h"
+
+namespace lvba {
+
+struct StageTiming {
+  std::string stage;
+  double seconds = 0;
+};
+
+struct RunResult {
+  // The three evaluations (absent when evaluation is off, or the stage was skipped).
+  std::optional<EvaluationResult> initial, after_lidar_ba, final;
+  std::vector<Rigid3d> world_from_cam, world_from_lidar;  // final
+  std::vector<double> exposures;
+  ExportCounts counts;
+  size_t plane_voxels = 0, plane_points = 0, local_points = 0, global_points = 0, residual_blocks = 0;
+  int lidar_lm_iterations = 0, visual_lm_iterations = 0;
+  std::vector<uint32_t> flagged_frames;
+  // The visual BA's shared prior correction D (cam_from_cam'); lidar_from_cam' = lidar_from_cam * D^-1.
+  Rigid3d extrinsic_correction, refined_lidar_from_cam;
+  std::vector<StageTiming> timings;
+  double peak_rss_mib = 0;
+  std::vector<std::string> warnings;
+};
+
+// `inputs` is a free-form description (dataset path, format, config) copied into report.json.
+RunResult RunPipeline(const Dataset& dataset, const RunOptions& options, const std::string& out_dir,
+                      const std::string& inputs_json = "{}");
+
+}  // namespace lvba

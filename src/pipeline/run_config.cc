@@ -1,0 +1,189 @@
+#include "pipeline/run_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "util/error.h"
+#include "util/nearest_name.h"
+
+namespace lvba {
+
+std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
+  LidarStageOptions& l = o->lidar;
+  VisualBAOptions& v = o->visual;
+  EvaluationOptions& e = o->evaluation;
+  return {
+      // LiDAR BA (paper Sec. II-B) and its products.
+      {"lidar.skip_ba", "keep the input LiDAR poses (--skip-lidar-ba)", &l.skip_ba},
+      {"lidar.root_voxel_size", "root voxel size of the final outer iterations (m)", &l.ba.voxels.root_voxel_size},
+      {"lidar.root_voxel_sizes", "root voxel size per outer iteration, coarse to fine (m)", &l.ba.root_voxel_sizes},
+      {"lidar.max_layers", "octree splits below a root voxel", &l.ba.voxels.max_layers},
+      {"lidar.min_points", "points per voxel node", &l.ba.voxels.min_points},
+      {"lidar.plane_eigen_ratio", "plane test: lambda_min / lambda_mid below this", &l.ba.voxels.plane_eigen_ratio},
+      {"lidar.plane_max_thickness", "plane test: sqrt(lambda_min) below this (m)", &l.ba.voxels.plane_max_thickness},
+      {"lidar.min_scans", "scans per plane voxel", &l.ba.voxels.min_scans},
+      {"lidar.downsample", "voxel-grid cell the scans are reduced to first (m)", &l.ba.downsample},
+      {"lidar.max_range", "farther scan points are dropped (m)", &l.ba.max_range},
+      {"lidar.min_range", "nearer scan points (the vehicle) are dropped (m)", &l.min_range},
+      {"lidar.max_lm_iterations", "LM iterations per outer iteration", &l.ba.max_lm_iterations},
+      {"lidar.min_planes", "plane voxels needed in total, else the input poses are kept", &l.ba.min_planes},
+      {"lidar.min_planes_per_scan", "a scan seeing fewer planes keeps its input pose", &l.ba.min_planes_per_scan},
+      {"lidar.degeneracy_ratio", "Hessian block eigenvalue ratio below which a scan is degenerate", &l.ba.degeneracy_ratio},
+      {"lidar.plane_point_spacing", "spacing of the plane points handed to the visual BA (m)", &l.plane_point_spacing},
+      {"lidar.visibility_voxel_size", "global visibility voxel map cell (m), Sec. II-C-3a", &l.visibility.voxel_size},
+      {"lidar.visibility_time_window", "camera frames within this of a scan count as near it (s)", &l.visibility.time_window},
+      // Visual BA (Sec. II-C, Appendix A).
+      {"visual.pyramid_levels", "coarse-to-fine levels (II-C-5)", &v.pyramid_levels},
+      {"visual.outer_iterations", "per level: regenerate scene points, visibility, reference colours", &v.outer_iterations},
+      {"visual.max_lm_iterations", "LM iterations per outer iteration", &v.max_lm_iterations},
+      {"visual.image_blur_sigma", "Gaussian blur of each pyramid level (pixels)", &v.image_blur_sigma},
+      {"visual.patch_size", "N of the N x N patch (odd)", &v.patch_size},
+      {"visual.grid_cell", "scene point grid cell (pixels of the level), II-C-1", &v.grid_cell},
+      {"visual.min_dog_score", "DoG score (8-bit levels) below which a cell gives no point", &v.min_dog_score},
+      {"visual.lidar_window", "plane points from LiDAR frames within +-this of the camera's nearest", &v.lidar_window},
+      {"visual.support_radius", "a patch's outline needs same-plane LiDAR points this near (m)", &v.support_radius},
+      {"visual.alpha0", "eq. (2): normal test of reference frames", &v.alpha0},
+      {"visual.alpha1", "eq. (3): |d^T z_C| view direction vs optical axis", &v.alpha1},
+      {"visual.alpha2", "eq. (3): |d^T n| view direction vs surface normal", &v.alpha2},
+      {"visual.alpha3", "eq. (3): NCC of reference and warped target patch", &v.alpha3},
+      {"visual.window", "local visibility: targets within +-this many frames", &v.window},
+      {"visual.global_points", "global scene points, II-C-3 (--no-global-points)", &v.global_points},
+      {"visual.estimate_exposure", "relative exposure times, Appendix A (--no-exposure)", &v.estimate_exposure},
+      {"visual.photometric_sigma", "image noise (8-bit levels) residuals are divided by", &v.photometric_sigma},
+      {"visual.loss", "robust loss: huber, cauchy or none", &v.loss},
+      {"visual.loss_scale", "robust loss scale (sigmas per residual)", &v.loss_scale},
+      {"visual.outlier_factor", "patches with RMS above this times the median are dropped", &v.outlier_factor},
+      {"visual.prior_rotation_deg", "pose prior sigma towards the LiDAR pose (deg)", &v.prior_rotation_deg},
+      {"visual.prior_translation_m", "pose prior sigma towards the LiDAR pose (m)", &v.prior_translation_m},
+      {"visual.estimate_extrinsic_correction", "estimate one rigid correction of lidar_from_cam shared by all priors",
+       &v.estimate_extrinsic_correction},
+      {"visual.extrinsic_prior_deg", "prior sigma of that correction (deg): the extrinsic's uncertainty", &v.extrinsic_prior_deg},
+      {"visual.extrinsic_prior_m", "prior sigma of that correction (m)", &v.extrinsic_prior_m},
+      {"visual.max_pose_change_m", "a frame moving farther keeps its input pose (m)", &v.max_pose_change_m},
+      {"visual.max_pose_change_deg", "a frame turning farther keeps its input pose (deg)", &v.max_pose_change_deg},
+      {"visual.min_residuals_per_frame", "a frame with fewer observations keeps its input pose", &v.min_residuals_per_frame},
+      {"visual.skip", "stop after the LiDAR stage", &o->skip_visual_ba},
+      // Colorize-and-render evaluation (Sec. III-B).
+      {"evaluation.enabled", "evaluate before and after each stage", &o->evaluate},
+      {"evaluation.voxel_size", "radiance map voxel size (m)", &e.map.voxel_size},
+      {"evaluation.min_depth", "points nearer their camera are skipped (m)", &e.map.min_depth},
+      {"evaluation.max_splat", "largest splat half-size (pixels)", &e.render.max_splat_half_size},
+      {"output.write_pcd", "also write map_rgb.pcd", &o->write_pcd},
+  };
+}
+
+namespace {
+
+[[noreturn]] void Fail(const std::string& path, const YAML::Node& node, const std::string& message) {
+  throw FormatError(WhereInFile(path, node.Mark().line >= 0 ? node.Mark().line + 1 : 0, message));
+}
+
+template <typename T>
+T Scalar(const std::string& path, const std::string& key, const YAML::Node& node, const char* expected) {
+  if (!node.IsScalar()) Fail(path, node, key + ": expected " + std::string(expected));
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    Fail(path, node, key + ": expected " + std::string(expected) + ", got '" + node.Scalar() + "'");
+  }
+}
+
+struct Setter {
+  const std::string& path;
+  const std::string& key;
+  const YAML::Node& node;
+  void operator()(double* v) const { *v = Scalar<double>(path, key, node, "a number"); }
+  void operator()(int* v) const { *v = Scalar<int>(path, key, node, "an integer"); }
+  void operator()(bool* v) const { *v = Scalar<bool>(path, key, node, "true or false"); }
+  void operator()(std::string* v) const { *v = Scalar<std::string>(path, key, node, "a string"); }
+  void operator()(std::vector<double>* v) const {
+    if (!node.IsSequence()) Fail(path, node, key + ": expected a list of numbers like [2.0, 1.0]");
+    v->clear();
+    for (const YAML::Node& item : node) v->push_back(Scalar<double>(path, key, item, "a number"));
+  }
+};
+
+void Apply(const std::string& path, const YAML::Node& map, const std::string& prefix, std::vector<ConfigKey>& keys) {
+  for (const auto& entry : map) {
+    const std::string key = prefix + entry.first.as<std::string>();
+    const YAML::Node& value = entry.second;
+    if (value.IsMap()) {
+      Apply(path, value, key + ".", keys);
+      continue;
+    }
+    const auto known = std::find_if(keys.begin(), keys.end(), [&](const ConfigKey& k) { return k.key == key; });
+    if (known == keys.end()) {
+      Fail(path, entry.first, "unknown key '" + key + "' (did you mean '" + NearestConfigKey(key) + "'?)");
+    }
+    std::visit(Setter{path, key, value}, known->value);
+  }
+}
+
+struct Printer {
+  std::ostream& s;
+  void operator()(double* v) const { s << std::setprecision(10) << *v; }
+  void operator()(int* v) const { s << *v; }
+  void operator()(bool* v) const { s << (*v ? "true" : "false"); }
+  void operator()(std::string* v) const { s << *v; }
+  void operator()(std::vector<double>* v) const {
+    s << "[";
+    for (size_t i = 0; i < v->size(); ++i) s << (i ? ", " : "") << std::setprecision(10) << (*v)[i];
+    s << "]";
+  }
+};
+
+}  // namespace
+
+std::string NearestConfigKey(const std::string& key) {
+  RunOptions defaults;
+  std::string best;
+  size_t best_distance = std::numeric_limits<size_t>::max();
+  for (const ConfigKey& k : ConfigKeys(&defaults)) {
+    // A bare name ("alpha3") should find its section's key too.
+    const std::string name = k.key.substr(k.key.find('.') + 1);
+    const size_t d = std::min(EditDistance(key, k.key), EditDistance(key, name));
+    if (d < best_distance) best_distance = d, best = k.key;
+  }
+  return best;
+}
+
+void ApplyConfigFile(const std::string& path, RunOptions* options) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw IoError(path + ": cannot open the config file");
+  } catch (const YAML::ParserException& e) {
+    throw FormatError(WhereInFile(path, e.mark.line + 1, "YAML syntax error: " + e.msg));
+  }
+  if (root.IsNull()) return;  // an empty config keeps the defaults
+  if (!root.IsMap()) Fail(path, root, "expected a map of sections (lidar:, visual:, evaluation:, output:)");
+  std::vector<ConfigKey> keys = ConfigKeys(options);
+  Apply(path, root, "", keys);
+  const std::string problem = options->Check();
+  if (!problem.empty()) throw OptionError(path + ": " + problem);
+}
+
+std::string ConfigToYaml(const RunOptions& options) {
+  RunOptions copy = options;
+  std::ostringstream s;
+  s << "# lvba run configuration: every key with its value (defaults unless overridden).\n";
+  std::string section;
+  for (const ConfigKey& k : ConfigKeys(&copy)) {
+    const size_t dot = k.key.find('.');
+    if (k.key.substr(0, dot) != section) {
+      section = k.key.substr(0, dot);
+      s << section << ":\n";
+    }
+    s << "  " << k.key.substr(dot + 1) << ": ";
+    std::visit(Printer{s}, k.value);
+    s << "  # " << k.help << "\n";
+  }
+  return s.str();
+}
+
+}  // namespace lvba

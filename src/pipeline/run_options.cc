@@ -1,0 +1,15 @@
+#include "pipeline/run_options.h"
+
+namespace lvba {
+
+std::string RunOptions::Check() const {
+  std::string problem = lidar.Check();
+  if (!problem.empty()) return "lidar: " + problem;
+  problem = visual.Check();
+  if (!problem.empty()) return "visual: " + problem;
+  problem = evaluation.Check();
+  if (!problem.empty()) return "evaluation: " + problem;
+  return "";
+}
+
+}  // namespace lvba

@@ -1,0 +1,23 @@
+#pragma once
+// Everything `lvba run` can be told, in one struct: the options of each stage with their defaults.
+// A YAML config (run_config.h) overrides any of them by key; the CLI switches override the config.
+
+#include <string>
+
+#include "evaluation/evaluator.h"
+#include "pipeline/lidar_stage.h"
+#include "visual/visual_ba_options.h"
+
+namespace lvba {
+
+struct RunOptions {
+  LidarStageOptions lidar;
+  VisualBAOptions visual;
+  EvaluationOptions evaluation;
+  bool skip_visual_ba = false;  // LiDAR BA and eq. (1) only
+  bool evaluate = true;         // colorize-and-render PSNR/SSIM before and after each stage
+  bool write_pcd = false;       // also map_rgb.pcd beside map_rgb.ply
+  std::string Check() const;
+};
+
+}  // namespace lvba

@@ -1,0 +1,195 @@
+#include "pipeline/run_outputs.h"
+
+#include <filesystem>
+#include <iomanip>
+#include <unordered_map>
+
+#include "colmap_io/database.h"
+#include "colmap_io/model_io.h"
+#include "colmap_io/project_ini.h"
+#include "colmap_io/two_view_geometry.h"
+#include "geometry/timed_pose.h"
+#include "geometry/voxel_key.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace lvba {
+
+namespace fs = std::filesystem;
+
+Reconstruction BuildExportModel(const RunProducts& p) {
+  const Dataset& d = *p.dataset;
+  Reconstruction model;
+  Camera camera = d.rig.camera;
+  camera.camera_id = 1;
+  model.AddCamera(camera);
+  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
+    Image image;
+    image.image_id = static_cast<image_t>(i + 1);
+    image.name = d.camera_frames[i].name;
+    image.camera_id = 1;
+    image.cam_from_world = p.world_from_cam[i].Inverse();
+    image.exposure = p.exposures[i];
+    if (p.scene != nullptr && p.scene->ExistsImage(static_cast<image_t>(i))) {
+      for (const Point2D& point : p.scene->GetImage(static_cast<image_t>(i)).points2D) {
+        Point2D unlinked;
+        unlinked.xy = point.xy;
+        image.points2D.push_back(unlinked);
+      }
+    }
+    model.AddImage(image);
+  }
+  if (p.scene != nullptr) {
+    for (const auto& [id, point] : p.scene->Points3D()) {
+      Point3D exported = point;
+      for (TrackElement& el : exported.track) el.image_id += 1;
+      model.AddPoint3D(exported);
+    }
+  }
+  return model;
+}
+
+namespace {
+
+// The folder the image names are relative to (COLMAP's image_path).
+std::string ImageRoot(const Dataset& d) {
+  if (d.camera_frames.empty()) return "";
+  const std::string& path = d.camera_frames[0].image_path;
+  const std::string& name = d.camera_frames[0].name;
+  if (path.size() > name.size() && path.compare(path.size() - name.size(), name.size(), name) == 0) {
+    return fs::absolute(path.substr(0, path.size() - name.size())).lexically_normal().string();
+  }
+  return fs::absolute(path).parent_path().string();
+}
+
+size_t WriteSeedDatabase(const std::string& path, const Reconstruction& model, const Dataset& d) {
+  Database db = Database::Create(path);
+  db.BeginTransaction();
+  const Camera& camera = model.GetCamera(1);
+  db.WriteCamera(camera);
+  for (const auto& [id, image] : model.Images()) {
+    const Rigid3d input_cam_from_world = d.camera_frames[id - 1].world_from_cam.Inverse();
+    db.WriteImage({id, image.name, 1, input_cam_from_world.rotation, input_cam_from_world.OriginInSource()});
+    std::vector<Keypoint> keypoints;
+    for (const Point2D& point : image.points2D) {
+      Keypoint kp;
+      kp.x = static_cast<float>(point.xy.x());
+      kp.y = static_cast<float>(point.xy.y());
+      keypoints.push_back(kp);
+    }
+    db.WriteKeypoints(id, keypoints);
+  }
+  // Reference frame (track[0]) to each target: the correspondences the photometric cost used.
+  std::map<std::pair<image_t, image_t>, FeatureMatches> pairs;
+  for (const auto& [pid, point] : model.Points3D()) {
+    const TrackElement& ref = point.track.front();
+    for (size_t k = 1; k < point.track.size(); ++k) {
+      const TrackElement& target = point.track[k];
+      if (target.image_id == ref.image_id) continue;
+      if (ref.image_id < target.image_id) {
+        pairs[{ref.image_id, target.image_id}].push_back({ref.point2D_idx, target.point2D_idx});
+      } else {
+        pairs[{target.image_id, ref.image_id}].push_back({target.point2D_idx, ref.point2D_idx});
+      }
+    }
+  }
+  for (const auto& [ids, matches] : pairs) {
+    db.WriteMatches(ids.first, ids.second, matches);
+    db.WriteTwoViewGeometry(ids.first, ids.second,
+                            CalibratedTwoViewGeometry(camera, model.GetImage(ids.first).cam_from_world, camera,
+                                                      model.GetImage(ids.second).cam_from_world, matches));
+  }
+  db.EndTransaction();
+  db.Close();
+  return pairs.size();
+}
+
+void WritePoses(const std::string& dir, const RunProducts& p) {
+  const Dataset& d = *p.dataset;
+  std::vector<TimedPose> lidar, cams;
+  for (size_t j = 0; j < d.lidar_frames.size(); ++j) lidar.push_back({d.lidar_frames[j].timestamp, p.world_from_lidar[j]});
+  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
+    cams.push_back({d.camera_frames[i].timestamp + d.rig.time_offset, p.world_from_cam[i]});
+  }
+  fs::create_directories(dir + "/poses");
+  WriteTumFile(dir + "/poses/lidar_poses.txt", lidar);
+  WriteTumFile(dir + "/poses/camera_poses.txt", cams);
+}
+
+// Normal of the plane point in each voxel of the radiance map's grid, where there is one.
+std::vector<Eigen::Vector3f> MapNormals(const RadianceMap& map, const std::vector<PlanePoint>* plane_points,
+                                        double voxel_size) {
+  std::vector<Eigen::Vector3f> normals(map.Size(), Eigen::Vector3f::Zero());
+  if (plane_points == nullptr) return normals;
+  std::unordered_map<VoxelKey, Eigen::Vector3f, VoxelKeyHash> by_voxel;
+  for (const PlanePoint& p : *plane_points) by_voxel.emplace(VoxelKeyOf(p.xyz, voxel_size), p.normal.cast<float>());
+  for (size_t i = 0; i < map.Size(); ++i) {
+    auto it = by_voxel.find(VoxelKeyOf(map.xyz[i].cast<double>(), voxel_size));
+    if (it != by_voxel.end()) normals[i] = it->second;
+  }
+  return normals;
+}
+
+uint8_t Channel(float v) { return static_cast<uint8_t>(std::clamp(std::lround(v), 0l, 255l)); }
+
+void WriteMapPly(const std::string& path, const RadianceMap& map, const std::vector<Eigen::Vector3f>& normals) {
+  AtomicFile file(path);
+  std::ostream& s = file.stream();
+  s << "ply\nformat binary_little_endian 1.0\ncomment lvba coloured map: exposure-compensated radiance, LiDAR "
+       "plane normals (0 where none)\n"
+    << "element vertex " << map.Size() << "\nproperty float x\nproperty float y\nproperty float z\n"
+    << "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+    << "property float nx\nproperty float ny\nproperty float nz\nend_header\n";
+  for (size_t i = 0; i < map.Size(); ++i) {
+    s.write(reinterpret_cast<const char*>(map.xyz[i].data()), 3 * sizeof(float));
+    const uint8_t rgb[3] = {Channel(map.radiance[i][0]), Channel(map.radiance[i][1]), Channel(map.radiance[i][2])};
+    s.write(reinterpret_cast<const char*>(rgb), 3);
+    s.write(reinterpret_cast<const char*>(normals[i].data()), 3 * sizeof(float));
+  }
+  file.Commit();
+}
+
+// ASCII PCD with PCL's packed rgb float, readable by pcl_viewer and CloudCompare.
+void WriteMapPcd(const std::string& path, const RadianceMap& map, const std::vector<Eigen::Vector3f>& normals) {
+  AtomicFile file(path, false);
+  std::ostream& s = file.stream();
+  s << "# .PCD v0.7 - lvba coloured map\nVERSION 0.7\nFIELDS x y z rgb normal_x normal_y normal_z\n"
+    << "SIZE 4 4 4 4 4 4 4\nTYPE F F F U F F F\nCOUNT 1 1 1 1 1 1 1\nWIDTH " << map.Size() << "\nHEIGHT 1\n"
+    << "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << map.Size() << "\nDATA ascii\n"
+    << std::setprecision(9);
+  for (size_t i = 0; i < map.Size(); ++i) {
+    const uint32_t rgb = (uint32_t(Channel(map.radiance[i][0])) << 16) | (uint32_t(Channel(map.radiance[i][1])) << 8) |
+                         uint32_t(Channel(map.radiance[i][2]));
+    s << map.xyz[i].x() << " " << map.xyz[i].y() << " " << map.xyz[i].z() << " " << rgb << " " << normals[i].x() << " "
+      << normals[i].y() << " " << normals[i].z() << "\n";
+  }
+  file.Commit();
+}
+
+}  // namespace
+
+ExportCounts WriteRunOutputs(const RunProducts& p, const std::string& dir, const std::string& final_dir) {
+  const Dataset& d = *p.dataset;
+  ExportCounts counts;
+  const Reconstruction model = BuildExportModel(p);
+  const std::string problem = model.Validate();
+  if (!problem.empty()) throw Error("internal: exported model is inconsistent: " + problem);
+  WriteModel(dir + "/sparse/0", model, ModelFormat::kBoth);
+  counts.images = model.Images().size();
+  counts.points3D = model.Points3D().size();
+  counts.observations = model.NumObservations();
+  counts.matched_pairs = WriteSeedDatabase(dir + "/database.db", model, d);
+  const std::string final_abs = fs::absolute(final_dir).lexically_normal().string();
+  WriteProjectIni(dir + "/project.ini", {final_abs + "/database.db", ImageRoot(d), final_abs + "/sparse/0"});
+  WritePoses(dir, p);
+  WriteExposuresFile(dir + "/exposures.txt", model);
+  std::vector<bool> all(d.camera_frames.size(), true);
+  const RadianceMap map = BuildRadianceMap(d, p.world_from_lidar, p.world_from_cam, p.exposures, all, p.map);
+  const std::vector<Eigen::Vector3f> normals = MapNormals(map, p.plane_points, p.map.voxel_size);
+  WriteMapPly(dir + "/map_rgb.ply", map, normals);
+  if (p.write_pcd) WriteMapPcd(dir + "/map_rgb.pcd", map, normals);
+  counts.map_points = map.Size();
+  return counts;
+}
+
+}  // namespace lvba

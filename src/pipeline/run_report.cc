@@ -1,0 +1,72 @@
+#include "pipeline/run_report.h"
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/run_config.h"
+
+namespace lvba {
+
+namespace {
+
+nlohmann::json Evaluation(const std::optional<EvaluationResult>& r) {
+  if (!r) return nullptr;
+  nlohmann::json full = nlohmann::json::parse(EvaluationReportJson(*r));
+  full.erase("images");
+  return full;
+}
+
+}  // namespace
+
+std::string RunReportJson(const RunResult& r, const RunOptions& options, const std::string& inputs_json) {
+  nlohmann::json j;
+  j["inputs"] = nlohmann::json::parse(inputs_json);
+  nlohmann::json metrics, details;
+  for (const auto& [key, eval] : {std::pair<const char*, const std::optional<EvaluationResult>*>{"initial", &r.initial},
+                                  {"after_lidar_ba", &r.after_lidar_ba},
+                                  {"final", &r.final}}) {
+    const nlohmann::json e = Evaluation(*eval);
+    metrics[key] = e.is_null() ? nlohmann::json(nullptr) : e["summary"];
+    details[key] = e;
+    if (*eval) {
+      nlohmann::json per_image = nlohmann::json::array();
+      for (const ImageEvaluation& im : (*eval)->images) per_image.push_back({{"name", im.name}, {"psnr", im.psnr}});
+      details[key]["psnr_per_image"] = per_image;
+    }
+  }
+  j["metrics"] = metrics;
+  j["evaluations"] = details;
+  j["counts"] = {{"images", r.counts.images},
+                 {"points3D", r.counts.points3D},
+                 {"observations", r.counts.observations},
+                 {"matched_pairs", r.counts.matched_pairs},
+                 {"map_points", r.counts.map_points},
+                 {"plane_voxels", r.plane_voxels},
+                 {"plane_points", r.plane_points},
+                 {"scene_points", r.local_points},
+                 {"global_scene_points", r.global_points},
+                 {"residual_blocks", r.residual_blocks},
+                 {"lidar_lm_iterations", r.lidar_lm_iterations},
+                 {"visual_lm_iterations", r.visual_lm_iterations}};
+  j["flagged_frames"] = r.flagged_frames;
+  // Eigen is column-major: the transpose's storage is the matrix row by row (rig.yaml's order).
+  const Eigen::Matrix4d transposed = r.refined_lidar_from_cam.ToMatrix4d().transpose();
+  const std::vector<double> refined_rows(transposed.data(), transposed.data() + 16);
+  j["extrinsic_correction"] = {
+      {"rotation_deg", RotationDifferenceDeg(r.extrinsic_correction.rotation, Eigen::Quaterniond::Identity())},
+      {"translation_m", r.extrinsic_correction.translation.norm()},
+      {"refined_lidar_from_cam_row_major", refined_rows}};
+  nlohmann::json exposures = nlohmann::json::array();
+  for (double e : r.exposures) exposures.push_back(e);
+  j["exposures"] = exposures;
+  nlohmann::json timings = nlohmann::json::object();
+  double total = 0;
+  for (const StageTiming& t : r.timings) timings[t.stage] = t.seconds, total += t.seconds;
+  timings["total"] = total;
+  j["timings_s"] = timings;
+  j["peak_rss_mib"] = r.peak_rss_mib;
+  j["options_yaml"] = ConfigToYaml(options);
+  j["warnings"] = r.warnings;
+  return j.dump(2);
+}
+
+}  // namespace lvba

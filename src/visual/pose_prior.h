@@ -1,0 +1,25 @@
+#pragma once
+// Pose prior of the visual BA, in the shape of COLMAP's pose-prior adjuster: each camera's
+// cam_from_world is pulled towards its LiDAR-derived prior P_i = (world_from_lidar'(t_i) *
+// lidar_from_cam)^-1, whitened by rotation and translation sigmas.
+//
+// The priors share one correction D (cam_from_cam', 7 numbers like a pose block): the residual
+// compares cam_from_world with D * P_i. A wrong lidar_from_cam moves every camera by the same
+// rigid offset, which D absorbs, so the prior keeps only what the LiDAR trajectory knows well:
+// the cameras' motion relative to each other. D has its own, wider prior towards identity (the
+// extrinsic's calibration uncertainty); with `estimate` false it is held at identity.
+
+#include <ceres/cost_function.h>
+
+#include "geometry/rigid3.h"
+
+namespace lvba {
+
+// Residuals (6): 2 * vec(q_x * q_prior^-1) / sigma_rad, (centre(x) - centre(prior)) / sigma_m,
+// where prior = D * P. Parameter blocks: x (7), D (7).
+ceres::CostFunction* MakeCorrectedPosePriorCost(const Rigid3d& prior_cam_from_world, double sigma_rad, double sigma_m);
+
+// Residuals (6) of D against identity: rotation vector / sigma_rad, translation / sigma_m.
+ceres::CostFunction* MakeCorrectionPriorCost(double sigma_rad, double sigma_m);
+
+}  // namespace lvba

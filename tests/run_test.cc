@@ -1,0 +1,183 @@
+// `lvba run`, `lvba demo` and the run config, end to end through the real binary: the outputs a
+// user opens (our reader, the real colmap), report.json's metrics, atomic outputs, config errors.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "colmap_io/database.h"
+#include "colmap_io/model_io.h"
+#include "pipeline/run_config.h"
+#include "support/run_command.h"
+#include "support/temp_dir.h"
+#include "util/error.h"
+
+namespace lvba {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kLvba = LVBA_BINARY;
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream f(path);
+  return nlohmann::json::parse(f);
+}
+
+// One simulated run shared by the tests: 10 frames, drifting LiDAR, rough cameras.
+class Run : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir();
+    const auto sim = testing::RunCommand(kLvba + " simulate --out " + *dir_ / "sim" +
+                                         " --frames 10 --width 320 --height 240 --pose-noise 0.05,0.5 --seed 2");
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    run_ = new testing::CommandResult(
+        testing::RunCommand(kLvba + " run --dataset " + *dir_ / "sim" + " --no-keyframes --quiet --out " + *dir_ / "out"));
+  }
+  static void TearDownTestSuite() {
+    delete run_;
+    delete dir_;
+  }
+  static testing::TempDir* dir_;
+  static testing::CommandResult* run_;
+};
+testing::TempDir* Run::dir_ = nullptr;
+testing::CommandResult* Run::run_ = nullptr;
+
+TEST_F(Run, WritesEveryOutputAndMetricsImprove) {
+  ASSERT_EQ(run_->exit_code, 0) << run_->output;
+  const std::string out = *dir_ / "out";
+  for (const char* f : {"sparse/0/cameras.bin", "sparse/0/images.bin", "sparse/0/points3D.bin", "sparse/0/cameras.txt",
+                        "sparse/0/images.txt", "sparse/0/points3D.txt", "sparse/0/points3D_normals.txt",
+                        "database.db", "project.ini", "poses/camera_poses.txt", "poses/lidar_poses.txt",
+                        "exposures.txt", "map_rgb.ply", "report.json", "lvba.log"}) {
+    EXPECT_TRUE(fs::is_regular_file(out + "/" + f)) << f;
+  }
+  const nlohmann::json report = ReadJson(out + "/report.json");
+  const auto& m = report["metrics"];
+  for (const char* stage : {"initial", "after_lidar_ba", "final"}) {
+    for (const char* key : {"psnr", "ssim", "coverage", "n_images"}) EXPECT_TRUE(m[stage].contains(key)) << stage << key;
+  }
+  EXPECT_GT(m["final"]["psnr"].get<double>(), m["initial"]["psnr"].get<double>() + 1.0);
+  EXPECT_GT(m["final"]["ssim"].get<double>(), m["initial"]["ssim"].get<double>());
+  const auto& errors = report["evaluations"];
+  EXPECT_LT(errors["final"]["pose_errors"]["rotation_deg"]["aligned"]["median"].get<double>(),
+            errors["initial"]["pose_errors"]["rotation_deg"]["aligned"]["median"].get<double>());
+  EXPECT_NE(run_->output.find("PSNR (dB)"), std::string::npos) << run_->output;
+}
+
+TEST_F(Run, ModelOpensInOurReaderAndInColmapWithTheReportedCounts) {
+  ASSERT_EQ(run_->exit_code, 0) << run_->output;
+  const std::string out = *dir_ / "out";
+  const Reconstruction model = ReadModel(out + "/sparse/0");
+  EXPECT_EQ(model.Validate(), "");
+  const nlohmann::json counts = ReadJson(out + "/report.json")["counts"];
+  EXPECT_EQ(model.Images().size(), 10u);
+  EXPECT_GT(model.Points3D().size(), 100u);
+  EXPECT_EQ(model.Points3D().size(), counts["points3D"].get<size_t>());
+  EXPECT_EQ(model.NumObservations(), counts["observations"].get<size_t>());
+  // Image ids and names agree with the database; keypoint rows are the model's 2D points.
+  Database db = Database::Open(out + "/database.db");
+  for (const DatabaseImage& image : db.ReadAllImages()) {
+    ASSERT_TRUE(model.ExistsImage(image.image_id));
+    EXPECT_EQ(model.GetImage(image.image_id).name, image.name);
+    EXPECT_EQ(db.ReadKeypoints(image.image_id).size(), model.GetImage(image.image_id).points2D.size());
+    EXPECT_TRUE(image.prior_position_in_world.has_value());
+  }
+  EXPECT_EQ(db.NumRows("two_view_geometries"), counts["matched_pairs"].get<size_t>());
+  ASSERT_TRUE(testing::ColmapAvailable());
+  const auto analyzer = testing::RunCommand("colmap model_analyzer --path " + out + "/sparse/0");
+  ASSERT_EQ(analyzer.exit_code, 0) << analyzer.output;
+  EXPECT_EQ(testing::ColmapAnalyzerValue(analyzer.output, "Points"), double(model.Points3D().size()));
+  EXPECT_EQ(testing::ColmapAnalyzerValue(analyzer.output, "Observations"), double(model.NumObservations()));
+  EXPECT_EQ(testing::ColmapAnalyzerValue(analyzer.output, "Registered images"), 10.0);
+}
+
+TEST_F(Run, ColmapTriangulatesFromOurDatabaseAndModel) {
+  ASSERT_EQ(run_->exit_code, 0) << run_->output;
+  const std::string out = *dir_ / "out";
+  const std::string tri = *dir_ / "triangulated";
+  fs::create_directories(tri);
+  const auto result = testing::RunCommand("colmap point_triangulator --database_path " + out + "/database.db" +
+                                          " --image_path " + *dir_ / "sim/camera/images" + " --input_path " + out +
+                                          "/sparse/0 --output_path " + tri);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const Reconstruction ours = ReadModel(out + "/sparse/0");
+  const Reconstruction theirs = ReadModel(tri);
+  EXPECT_EQ(theirs.Images().size(), 10u);
+  // COLMAP finds most of our scene points again from the keypoints and matches alone.
+  EXPECT_GT(theirs.Points3D().size(), ours.Points3D().size() / 2) << result.output;
+}
+
+TEST_F(Run, AFailedRunLeavesTheEarlierOutputIntact) {
+  ASSERT_EQ(run_->exit_code, 0) << run_->output;
+  const std::string out = *dir_ / "out";
+  const auto before = fs::last_write_time(out + "/report.json");
+  std::ofstream(*dir_ / "bad.yaml") << "visual:\n  alpha_3: 0.9\n";
+  const auto bad = testing::RunCommand(kLvba + " run --dataset " + *dir_ / "sim" + " --config " + *dir_ / "bad.yaml" +
+                                       " --quiet --out " + out);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("bad.yaml:2"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("visual.alpha3"), std::string::npos) << bad.output;
+  const auto missing = testing::RunCommand(kLvba + " run --dataset " + *dir_ / "nothing" + " --quiet --out " + out);
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(fs::last_write_time(out + "/report.json"), before);
+  EXPECT_TRUE(fs::is_regular_file(out + "/sparse/0/images.bin"));
+}
+
+TEST(RunConfig, DefaultConfigIsAValidConfigAndKeysApply) {
+  testing::TempDir dir;
+  const auto printed = testing::RunCommand(kLvba + " default-config");
+  ASSERT_EQ(printed.exit_code, 0);
+  std::ofstream(dir / "all.yaml") << printed.output;
+  RunOptions o;
+  ApplyConfigFile(dir / "all.yaml", &o);
+  EXPECT_EQ(ConfigToYaml(o), ConfigToYaml(RunOptions()));
+  std::ofstream(dir / "some.yaml") << "visual:\n  alpha3: 0.7\n  loss: cauchy\nlidar:\n  root_voxel_sizes: [3, 1.5]\n";
+  ApplyConfigFile(dir / "some.yaml", &o);
+  EXPECT_EQ(o.visual.alpha3, 0.7);
+  EXPECT_EQ(o.visual.loss, "cauchy");
+  EXPECT_EQ(o.lidar.ba.root_voxel_sizes, (std::vector<double>{3, 1.5}));
+}
+
+TEST(RunConfig, BadValuesNameFileLineAndExpectation) {
+  testing::TempDir dir;
+  RunOptions o;
+  std::ofstream(dir / "type.yaml") << "visual:\n  patch_size: five\n";
+  try {
+    ApplyConfigFile(dir / "type.yaml", &o);
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("type.yaml:2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("an integer"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "range.yaml") << "visual:\n  patch_size: 4\n";
+  EXPECT_THROW(ApplyConfigFile(dir / "range.yaml", &o), OptionError);
+  std::ofstream(dir / "syntax.yaml") << "visual: [\n";
+  EXPECT_THROW(ApplyConfigFile(dir / "syntax.yaml", &o), FormatError);
+  EXPECT_EQ(NearestConfigKey("visual.windw"), "visual.window");
+}
+
+TEST(Demo, ExitsZeroAndPrintsTheBeforeAfterTable) {
+  testing::TempDir dir;
+  const auto demo = testing::RunCommand(kLvba + " demo --quiet --frames 8 --out " + dir / "demo");
+  ASSERT_EQ(demo.exit_code, 0) << demo.output;
+  for (const char* row : {"PSNR (dB)", "SSIM", "camera error", "exposure error", "project.ini"}) {
+    EXPECT_NE(demo.output.find(row), std::string::npos) << row << "\n" << demo.output;
+  }
+  EXPECT_TRUE(fs::is_regular_file(dir / "demo/run/sparse/0/points3D.bin"));
+}
+
+TEST(Help, EveryCommandDocumentsItself) {
+  for (const char* cmd : {"convert-model", "simulate", "inspect", "eval", "lidar-ba", "run", "demo", "default-config"}) {
+    const auto help = testing::RunCommand(kLvba + " " + cmd + " --help");
+    EXPECT_EQ(help.exit_code, 0) << cmd;
+    EXPECT_NE(help.output.find("Options:"), std::string::npos) << cmd << help.output;
+  }
+}
+
+}  // namespace
+}  // namespace lvba

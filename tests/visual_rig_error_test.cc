@@ -1,0 +1,76 @@
+// Visual BA against rig errors a front-end hands over (LiDAR poses and plane points at ground
+// truth, so only the camera side is wrong): a 2 deg / 5 cm error of lidar_from_cam and initial
+// camera poses taken 30 ms late on the trajectory. On this straight drive the common roll about
+// the travel direction is the weak direction the pose prior guards: it must not creep.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "dataset/dataset_loader.h"
+#include "evaluation/pose_metrics.h"
+#include "geometry/timed_pose.h"
+#include "pipeline/lidar_stage.h"
+#include "pipeline/visual_stage.h"
+#include "simulator/simulator.h"
+#include "support/temp_dir.h"
+
+namespace lvba {
+namespace {
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+TEST(VisualRigError, ExtrinsicErrorAndTimeOffsetAreAbsorbedAndRollDoesNotCreep) {
+  testing::TempDir dir;
+  SimulatorOptions o;
+  o.frames = 16;
+  o.width = 320, o.height = 240;
+  o.pose_noise_m = 0.02, o.pose_noise_deg = 0.2;
+  o.lidar_drift_m = 0, o.lidar_drift_deg = 0;
+  o.extrinsic_error_m = 0.05, o.extrinsic_error_deg = 2.0;
+  o.time_offset = 0.03;
+  o.exposure_min = 0.6, o.exposure_max = 1.4;
+  o.seed = 3;
+  Simulate(o, dir / "sim");
+  DatasetLoadOptions load;
+  load.select_keyframes = false;
+  const Dataset d = LoadDataset(dir / "sim", load);
+  LidarStageOptions lo;
+  lo.skip_ba = true;
+  const LidarStageResult lidar = RunLidarStage(d, lo);
+  const VisualStageResult r = RunVisualStage(d, lidar, VisualBAOptions());
+  EXPECT_TRUE(r.ba.flagged_frames.empty());
+  const std::vector<Rigid3d>& gt = d.ground_truth->world_from_cam;
+  std::vector<double> t_in, r_in, t_out, r_out, roll;
+  for (size_t i = 0; i < gt.size(); ++i) {
+    t_in.push_back(TranslationDifference(lidar.world_from_cam[i], gt[i]));
+    r_in.push_back(RotationDifferenceDeg(lidar.world_from_cam[i].rotation, gt[i].rotation));
+    t_out.push_back(TranslationDifference(r.world_from_cam[i], gt[i]));
+    r_out.push_back(RotationDifferenceDeg(r.world_from_cam[i].rotation, gt[i].rotation));
+    // Roll: the error rotation's component about the camera's optical axis, which on this drive
+    // is the travel direction.
+    const Eigen::AngleAxisd error(gt[i].rotation.conjugate() * r.world_from_cam[i].rotation);
+    roll.push_back(std::abs(error.angle() * error.axis().z()) * 180 / M_PI);
+  }
+  // The start is far off: the 30 ms lag alone is 15 cm along the road.
+  EXPECT_GT(Median(t_in), 0.1);
+  EXPECT_GT(Median(r_in), 1.0);
+  // Measured: 1.5-2.9 cm / 0.03-0.04 deg, relative poses within 2-3 mm, roll 0.02 deg (the
+  // raw translation bound is the common along-road offset discussed in the README).
+  EXPECT_LT(Median(t_out), 0.04);
+  EXPECT_LT(Median(r_out), 0.1);
+  EXPECT_LT(ComputePoseErrors(r.world_from_cam, gt).translation_aligned.median, 0.01);
+  EXPECT_LT(Median(roll), 0.05);
+  // The shared prior correction found most of the extrinsic's rotation error.
+  std::vector<TimedPose> lidar_truth;
+  for (size_t j = 0; j < d.lidar_frames.size(); ++j) lidar_truth.push_back({d.lidar_frames[j].timestamp, d.ground_truth->world_from_lidar[j]});
+  const Rigid3d true_lidar_from_cam = InterpolatePose(lidar_truth, d.camera_frames[0].timestamp).Inverse() * gt[0];
+  const Rigid3d true_correction = true_lidar_from_cam.Inverse() * d.rig.lidar_from_cam;
+  EXPECT_LT(RotationDifferenceDeg(r.ba.prior_correction.rotation, true_correction.rotation), 0.5);
+}
+
+}  // namespace
+}  // namespace lvba
