@@ -27,6 +27,7 @@ target_link_libraries(lvba_image PUBLIC lvba_core PRIVATE opencv_core opencv_img
 add_library(lvba_dataset
   dataset/dataset.cc
   dataset/dataset_loader.cc
+  dataset/fastlivo2.cc
   dataset/folder_format.cc
   dataset/kitti_calib.cc
   dataset/kitti_odometry.cc
@@ -57,7 +58,7 @@ target_link_libraries(lvba_evaluation PUBLIC lvba_core lvba_dataset PRIVATE lvba
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 # Image pyramids (core types only, no OpenCV).
-target_sources(lvba_image PRIVATE image/image_pyramid.cc image/gaussian_blur.cc)
+target_sources(lvba_image PRIVATE image/image_pyramid.cc image/gaussian_blur.cc image/undistort.cc)
 
 # Stage 2: photometric visual BA (scene points, visibility, cost, adjuster, coarse to fine).
 add_library(lvba_visual
@@ -84,11 +85,20 @@ add_library(lvba_pipeline
 target_link_libraries(lvba_pipeline PUBLIC lvba_core lvba_dataset lvba_lidar lvba_visual lvba_evaluation PRIVATE lvba_image
                       lvba_colmap_io yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
+# Interop with Colmap-PCD (frames, map export, result import).
+add_library(lvba_interop
+  interop/colmap_pcd_export.cc
+  interop/colmap_pcd_frames.cc
+  interop/colmap_pcd_import.cc
+)
+target_link_libraries(lvba_interop PUBLIC lvba_core lvba_dataset PRIVATE lvba_lidar OpenMP::OpenMP_CXX)
+
 # The command-line front end; main.cc only dispatches.
 add_library(lvba_cli
   cli/commands.cc
   cli/dataset_args.cc
+  cli/interop_commands.cc
   cli/run_commands.cc
 )
-target_link_libraries(lvba_cli PUBLIC lvba_core lvba_colmap_io lvba_dataset lvba_simulator lvba_evaluation lvba_pipeline
+target_link_libraries(lvba_cli PUBLIC lvba_core lvba_colmap_io lvba_dataset lvba_simulator lvba_evaluation lvba_pipeline lvba_interop
                       nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX)

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cli/dataset_args.h"
+#include "cli/interop_commands.h"
 #include "cli/run_commands.h"
 #include "colmap_io/model_io.h"
 #include "dataset/dataset_loader.h"
@@ -255,6 +256,8 @@ int RunCommandLine(int argc, char** argv) {
   AddRun(&app);
   AddDemo(&app);
   AddDefaultConfig(&app);
+  AddExportColmapPcd(&app);
+  AddImportColmapPcd(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -45,7 +45,7 @@ struct GroundTruth {
 
 struct Dataset {
   std::string root;
-  std::string format;  // "folder", "kitti_raw", "kitti_odometry"
+  std::string format;  // "folder", "kitti_raw", "kitti_odometry", "fastlivo2"
   Rig rig;
   std::vector<LidarFrame> lidar_frames;    // sorted by time
   std::vector<CameraFrame> camera_frames;  // sorted by time

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "dataset/fastlivo2.h"
 #include "dataset/folder_format.h"
 #include "dataset/kitti_odometry.h"
 #include "dataset/kitti_raw.h"
@@ -30,9 +31,9 @@ void ValidateImages(const Dataset& dataset) {
 }  // namespace
 
 std::string DatasetLoadOptions::Check() const {
-  const std::vector<std::string> formats = {"auto", "folder", "kitti_raw", "kitti_odometry"};
+  const std::vector<std::string> formats = {"auto", "folder", "kitti_raw", "kitti_odometry", "fastlivo2"};
   if (std::find(formats.begin(), formats.end(), format) == formats.end()) {
-    return "format must be auto, folder, kitti_raw or kitti_odometry, not '" + format + "'";
+    return "format must be auto, folder, kitti_raw, kitti_odometry or fastlivo2, not '" + format + "'";
   }
   if (first_frame < 0) return "the first frame must be >= 0";
   if (last_frame >= 0 && last_frame <= first_frame) return "the frame range a:b needs b > a";
@@ -58,10 +59,12 @@ void ParseFrameRange(const std::string& text, DatasetLoadOptions* options) {
 
 std::string DetectDatasetFormat(const std::string& dir) {
   if (!fs::is_directory(dir)) throw IoError(dir + ": dataset folder not found");
+  if (LooksLikeFastLivo2(dir)) return "fastlivo2";
   if (fs::exists(dir + "/rig.yaml")) return "folder";
   if (fs::is_directory(dir + "/oxts")) return "kitti_raw";
   if (fs::exists(dir + "/calib.txt") && fs::exists(dir + "/times.txt")) return "kitti_odometry";
-  throw IoError(dir + ": unknown dataset layout (looked for rig.yaml, oxts/, or calib.txt + times.txt; "
+  throw IoError(dir + ": unknown dataset layout (looked for all_image/ + all_pcd_body/, rig.yaml, oxts/, or "
+                      "calib.txt + times.txt; "
                       "pass --format)");
 }
 
@@ -121,6 +124,8 @@ Dataset LoadDataset(const std::string& dir, const DatasetLoadOptions& options) {
   Dataset dataset;
   if (format == "folder") {
     dataset = ReadFolderDataset(dir);
+  } else if (format == "fastlivo2") {
+    dataset = ReadFastLivo2(dir);
   } else if (format == "kitti_raw") {
     dataset = ReadKittiRaw(dir);
   } else {

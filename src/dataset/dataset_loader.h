@@ -17,7 +17,7 @@
 namespace lvba {
 
 struct DatasetLoadOptions {
-  // "auto", "folder", "kitti_raw", "kitti_odometry".
+  // "auto", "folder", "kitti_raw", "kitti_odometry", "fastlivo2".
   std::string format = "auto";
   // KITTI odometry only: TUM world_from_lidar poses replacing the ground truth as initial poses.
   std::string initial_poses;
@@ -37,7 +37,7 @@ struct DatasetLoadOptions {
 // Parses "a:b", "a:", ":b" or "a" (a single frame) into the options' frame range.
 void ParseFrameRange(const std::string& text, DatasetLoadOptions* options);
 
-// "folder" when DIR/rig.yaml exists, "kitti_raw" when DIR/oxts exists, "kitti_odometry" when
+// "fastlivo2" when DIR/all_image/ and DIR/all_pcd_body/ exist, "folder" when DIR/rig.yaml exists, "kitti_raw" when DIR/oxts exists, "kitti_odometry" when
 // DIR/calib.txt and DIR/times.txt exist; throws IoError otherwise, saying what was looked for.
 std::string DetectDatasetFormat(const std::string& dir);
 

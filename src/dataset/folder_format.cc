@@ -69,29 +69,10 @@ std::vector<double> Numbers(const std::string& path, const YAML::Node& node, con
 }
 
 
-void CheckIncreasing(const std::vector<TimedPose>& poses, const std::string& path) {
-  for (size_t i = 1; i < poses.size(); ++i) {
-    if (!(poses[i].timestamp > poses[i - 1].timestamp)) {
-      throw FormatError(path + ": timestamps must increase strictly; pose " + std::to_string(i + 1) +
-                        " (t=" + std::to_string(poses[i].timestamp) + ") does not come after pose " +
-                        std::to_string(i) + " (t=" + std::to_string(poses[i - 1].timestamp) + ")");
-    }
-  }
-}
-
 std::vector<Rigid3d> PosesOnly(const std::vector<TimedPose>& poses) {
   std::vector<Rigid3d> out;
   for (const TimedPose& p : poses) out.push_back(p.world_from_sensor);
   return out;
-}
-
-std::vector<TimedPose> ReadTumWithCount(const std::string& path, size_t expected, const std::string& of_what) {
-  std::vector<TimedPose> poses = ReadTumFile(path);
-  if (poses.size() != expected) {
-    throw FormatError(path + ": has " + std::to_string(poses.size()) + " poses but there are " +
-                      std::to_string(expected) + " " + of_what);
-  }
-  return poses;
 }
 
 // A link to `source` at `destination` unless they are already the same file.
@@ -178,7 +159,7 @@ Dataset ReadFolderDataset(const std::string& dir) {
   const std::string lidar_poses_path = dir + "/lidar/poses.txt";
   const std::vector<TimedPose> lidar_poses = ReadTumFile(lidar_poses_path);
   if (lidar_poses.empty()) throw FormatError(lidar_poses_path + ": no poses");
-  CheckIncreasing(lidar_poses, lidar_poses_path);
+  CheckTimestampsIncrease(lidar_poses, lidar_poses_path);
   const std::vector<std::string> scans = SortedFilesIn(dir + "/lidar/scans", IsScanFile);
   if (scans.size() != lidar_poses.size()) {
     throw FormatError(dir + "/lidar/scans: has " + std::to_string(scans.size()) +
@@ -220,7 +201,7 @@ Dataset ReadFolderDataset(const std::string& dir) {
   const size_t num_images = dataset.camera_frames.size();
   const std::string camera_poses_path = dir + "/camera/poses.txt";
   if (fs::exists(camera_poses_path)) {
-    const std::vector<TimedPose> poses = ReadTumWithCount(camera_poses_path, num_images, "images in " + images_path);
+    const std::vector<TimedPose> poses = ReadTumFileWithCount(camera_poses_path, num_images, "images in " + images_path);
     for (size_t i = 0; i < num_images; ++i) dataset.camera_frames[i].world_from_cam = poses[i].world_from_sensor;
   } else {
     // No camera poses: the camera rides on the LiDAR trajectory (interpolated at the image time).
@@ -232,13 +213,13 @@ Dataset ReadFolderDataset(const std::string& dir) {
   if (fs::is_directory(dir + "/gt")) {
     GroundTruth gt;
     if (fs::exists(dir + "/gt/lidar_poses.txt")) {
-      const std::vector<Rigid3d> all = PosesOnly(ReadTumWithCount(dir + "/gt/lidar_poses.txt", lidar_poses.size(), "LiDAR poses"));
+      const std::vector<Rigid3d> all = PosesOnly(ReadTumFileWithCount(dir + "/gt/lidar_poses.txt", lidar_poses.size(), "LiDAR poses"));
       for (size_t i = 0; i < all.size(); ++i) {
         if (keep[i]) gt.world_from_lidar.push_back(all[i]);
       }
     }
     if (fs::exists(dir + "/gt/camera_poses.txt")) {
-      gt.world_from_cam = PosesOnly(ReadTumWithCount(dir + "/gt/camera_poses.txt", num_images, "images"));
+      gt.world_from_cam = PosesOnly(ReadTumFileWithCount(dir + "/gt/camera_poses.txt", num_images, "images"));
     }
     if (fs::exists(dir + "/gt/exposures.txt")) {
       const std::string path = dir + "/gt/exposures.txt";

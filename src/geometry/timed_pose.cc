@@ -75,4 +75,23 @@ Rigid3d InterpolatePose(const std::vector<TimedPose>& sorted_poses, double times
   return InterpolateRigid3d(a.world_from_sensor, b.world_from_sensor, s);
 }
 
+std::vector<TimedPose> ReadTumFileWithCount(const std::string& path, size_t expected, const std::string& of_what) {
+  std::vector<TimedPose> poses = ReadTumFile(path);
+  if (poses.size() != expected) {
+    throw FormatError(path + ": has " + std::to_string(poses.size()) + " poses but there are " +
+                      std::to_string(expected) + " " + of_what);
+  }
+  return poses;
+}
+
+void CheckTimestampsIncrease(const std::vector<TimedPose>& poses, const std::string& path) {
+  for (size_t i = 1; i < poses.size(); ++i) {
+    if (!(poses[i].timestamp > poses[i - 1].timestamp)) {
+      throw FormatError(path + ": timestamps must increase strictly; pose " + std::to_string(i + 1) +
+                        " (t=" + std::to_string(poses[i].timestamp) + ") does not come after pose " +
+                        std::to_string(i) + " (t=" + std::to_string(poses[i - 1].timestamp) + ")");
+    }
+  }
+}
+
 }  // namespace lvba

@@ -23,6 +23,10 @@ std::string FormatTumLine(const TimedPose& pose);
 // Reads a TUM file, skipping '#' comments and blank lines. Throws IoError / FormatError.
 std::vector<TimedPose> ReadTumFile(const std::string& path);
 // Written atomically (temporary file, then rename).
+// ReadTumFile that also demands `expected` poses ("... but there are N <of_what>").
+std::vector<TimedPose> ReadTumFileWithCount(const std::string& path, size_t expected, const std::string& of_what);
+// Throws FormatError naming the file and the first pose whose time does not increase.
+void CheckTimestampsIncrease(const std::vector<TimedPose>& poses, const std::string& path);
 void WriteTumFile(const std::string& path, const std::vector<TimedPose>& poses);
 
 // Index of the pose nearest in time in a time-sorted trajectory (must be non-empty).
