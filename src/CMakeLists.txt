@@ -77,6 +77,7 @@ add_library(lvba_pipeline
   pipeline/lidar_stage.cc
   pipeline/pipeline.cc
   pipeline/run_config.cc
+  pipeline/run_html_report.cc
   pipeline/run_options.cc
   pipeline/run_outputs.cc
   pipeline/run_report.cc
@@ -98,6 +99,7 @@ add_library(lvba_cli
   cli/commands.cc
   cli/dataset_args.cc
   cli/interop_commands.cc
+  cli/model_commands.cc
   cli/run_commands.cc
 )
 target_link_libraries(lvba_cli PUBLIC lvba_core lvba_colmap_io lvba_dataset lvba_simulator lvba_evaluation lvba_pipeline lvba_interop

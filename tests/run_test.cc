@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "colmap_io/database.h"
 #include "colmap_io/model_io.h"
@@ -53,9 +54,19 @@ TEST_F(Run, WritesEveryOutputAndMetricsImprove) {
   for (const char* f : {"sparse/0/cameras.bin", "sparse/0/images.bin", "sparse/0/points3D.bin", "sparse/0/cameras.txt",
                         "sparse/0/images.txt", "sparse/0/points3D.txt", "sparse/0/points3D_normals.txt",
                         "database.db", "project.ini", "poses/camera_poses.txt", "poses/lidar_poses.txt",
-                        "exposures.txt", "map_rgb.ply", "report.json", "lvba.log"}) {
+                        "exposures.txt", "map_rgb.ply", "report.json", "report.html", "lvba.log"}) {
     EXPECT_TRUE(fs::is_regular_file(out + "/" + f)) << f;
   }
+  // report.html stands alone: every picture it shows is a file beside it.
+  std::ifstream html_file(out + "/report.html");
+  const std::string html((std::istreambuf_iterator<char>(html_file)), std::istreambuf_iterator<char>());
+  size_t images = 0;
+  for (size_t at = html.find("<img src=\""); at != std::string::npos; at = html.find("<img src=\"", at + 1), ++images) {
+    const size_t begin = at + 10, end = html.find('"', begin);
+    EXPECT_TRUE(fs::is_regular_file(out + "/" + html.substr(begin, end - begin))) << html.substr(begin, end - begin);
+  }
+  EXPECT_GE(images, 4u);
+  EXPECT_EQ(html.find("http"), std::string::npos);  // offline: nothing fetched
   const nlohmann::json report = ReadJson(out + "/report.json");
   const auto& m = report["metrics"];
   for (const char* stage : {"initial", "after_lidar_ba", "final"}) {
@@ -141,6 +152,17 @@ TEST(RunConfig, DefaultConfigIsAValidConfigAndKeysApply) {
   EXPECT_EQ(o.visual.alpha3, 0.7);
   EXPECT_EQ(o.visual.loss, "cauchy");
   EXPECT_EQ(o.lidar.ba.root_voxel_sizes, (std::vector<double>{3, 1.5}));
+}
+
+TEST(RunConfig, EveryExampleConfigLoads) {
+  size_t configs = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(std::string(LVBA_SOURCE_DIR) + "/examples")) {
+    if (entry.path().extension() != ".yaml" || entry.path().filename() == "rig.yaml") continue;
+    RunOptions o;
+    EXPECT_NO_THROW(ApplyConfigFile(entry.path().string(), &o)) << entry.path();
+    ++configs;
+  }
+  EXPECT_GE(configs, 3u);
 }
 
 TEST(RunConfig, BadValuesNameFileLineAndExpectation) {

@@ -10,6 +10,7 @@
 
 #include "cli/dataset_args.h"
 #include "cli/interop_commands.h"
+#include "cli/model_commands.h"
 #include "cli/run_commands.h"
 #include "colmap_io/model_io.h"
 #include "dataset/dataset_loader.h"
@@ -258,6 +259,8 @@ int RunCommandLine(int argc, char** argv) {
   AddDefaultConfig(&app);
   AddExportColmapPcd(&app);
   AddImportColmapPcd(&app);
+  AddModelFromPoses(&app);
+  AddAlignModel(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -65,6 +65,10 @@ std::string Cell(const std::optional<EvaluationResult>& r, const char* what) {
     if (!r->pose_errors) return "-";
     std::snprintf(text, sizeof(text), "%.2f", 100 * r->pose_errors->translation_raw.median);
   }
+  if (w == "ta") {
+    if (!r->pose_errors) return "-";
+    std::snprintf(text, sizeof(text), "%.2f", 100 * r->pose_errors->translation_aligned.median);
+  }
   if (w == "r") {
     if (!r->pose_errors) return "-";
     std::snprintf(text, sizeof(text), "%.3f", r->pose_errors->rotation_raw_deg.median);
@@ -85,6 +89,7 @@ void PrintTable(const RunResult& r) {
               {"SSIM", "ssim"},
               {"coverage", "coverage"},
               {"camera error, median (cm)", "t"},
+              {"  after rigid alignment (cm)", "ta"},
               {"camera error, median (deg)", "r"},
               {"exposure error, median (%)", "eps"}};
   for (const auto& row : rows) {

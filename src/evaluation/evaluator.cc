@@ -152,7 +152,9 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
     e.coverage = rendered.Coverage();
     e.psnr = MaskedPsnr(rendered.image, raw, rendered.valid);
     e.ssim = MaskedSsim(rendered.image, raw, rendered.valid);
-    if (!options.dump_dir.empty()) WriteComparisonPng(options.dump_dir, e.name, rendered, raw);
+    if (!options.dump_dir.empty() && k % std::max<size_t>(options.dump_stride, 1) == 0) {
+      WriteComparisonPng(options.dump_dir, e.name, rendered, raw);
+    }
     progress.Tick();
   }
   result.render_seconds = Seconds(start);
@@ -178,7 +180,7 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
     }
     if (!est.empty()) result.exposure_errors = ComputeExposureErrors(est, gt);
   }
-  if (!options.dump_dir.empty()) {
+  if (!options.dump_dir.empty() && options.dump_map) {
     WritePsnrPlotSvg(options.dump_dir + "/psnr_per_frame.svg", result.images);
     WriteRadianceMapPly(options.dump_dir + "/map_rgb.ply", map);
   }

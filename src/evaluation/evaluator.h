@@ -43,6 +43,8 @@ struct EvaluationOptions {
   RenderOptions render;
   // When set, per-image "rendered | raw | |error| x4" PNGs, psnr_per_frame.svg and map_rgb.ply go here.
   std::string dump_dir;
+  size_t dump_stride = 1;  // comparison PNGs of every k-th evaluated image only
+  bool dump_map = true;    // also map_rgb.ply (and the PSNR plot) into dump_dir
   std::string Check() const;
 };
 

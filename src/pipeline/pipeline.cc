@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "pipeline/run_html_report.h"
 #include "pipeline/run_report.h"
 #include "pipeline/visual_stage.h"
 #include "util/atomic_directory.h"
@@ -72,9 +73,18 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
   for (const LidarFrame& f : d.lidar_frames) input_lidar.push_back(f.world_from_lidar);
   for (const CameraFrame& f : d.camera_frames) input_cam.push_back(f.world_from_cam);
   const std::vector<double> ones(d.camera_frames.size(), 1.0);
+  // report.html shows rendered-vs-raw panels of about four frames, before and after.
+  const size_t panel_stride = std::max<size_t>(1, d.camera_frames.size() / 4);
+  auto with_panels = [&](const std::string& which) {
+    EvaluationOptions o = options.evaluation;
+    o.dump_dir = out.path() + "/report_files/" + which;
+    o.dump_stride = panel_stride;
+    o.dump_map = false;
+    return o;
+  };
   if (options.evaluate) {
     StageClock clock("evaluate input poses", &result, &log);
-    result.initial = EvaluatePoses(d, input_lidar, input_cam, ones, options.evaluation, "input", &log);
+    result.initial = EvaluatePoses(d, input_lidar, input_cam, ones, with_panels("initial"), "input", &log);
   }
 
   LidarStageResult lidar;
@@ -119,7 +129,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
     if (options.evaluate) {
       StageClock clock("evaluate final poses", &result, &log);
       result.final = EvaluatePoses(d, result.world_from_lidar, result.world_from_cam, result.exposures,
-                                   options.evaluation, "final", &log);
+                                   with_panels("final"), "final", &log);
     }
   } else if (result.after_lidar_ba) {
     result.final = result.after_lidar_ba;
@@ -148,6 +158,11 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
   }
   log.Info("outputs: " + std::to_string(result.counts.images) + " images, " + std::to_string(result.counts.points3D) +
            " points3D, " + std::to_string(result.counts.observations) + " observations -> " + out_dir);
+  std::vector<std::string> panels;
+  if (result.initial && result.final && options.evaluate && !options.skip_visual_ba) {
+    for (size_t i = 0; i < d.camera_frames.size(); i += panel_stride) panels.push_back(d.camera_frames[i].name);
+  }
+  WriteHtmlReport(out.path() + "/report.html", result, d.root + " (" + d.format + ")", panels);
   log.WriteTo(out.path() + "/lvba.log");
   out.Commit();
   return result;

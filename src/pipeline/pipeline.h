@@ -1,8 +1,9 @@
 #pragma once
 // `lvba run`: LiDAR BA -> camera pose update (eq. 1) -> visual BA (coarse to fine) -> outputs
 // (run_outputs.h) -> colorize-and-render evaluation of the input, after-LiDAR-BA and final poses
-// -> report.json and lvba.log. Everything is built in a temporary sibling of the output folder
-// and swapped in at the end, so a failed run leaves an earlier good output untouched.
+// -> report.json, report.html (+ report_files/) and lvba.log. Everything is built in a temporary
+// sibling of the output folder and swapped in at the end, so a failed run leaves an earlier good
+// output untouched.
 
 #include <optional>
 #include <string>
