@@ -8,6 +8,7 @@ add_library(lvba_lidar
   point_cloud_formats.cc
   point_cluster.cc
   scan_io.cc
+  sweep_deskew.cc
   visibility_map.cc
 )
 target_include_directories(lvba_lidar PUBLIC ${PROJECT_SOURCE_DIR})

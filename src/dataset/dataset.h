@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "geometry/rigid3.h"
+#include "lidar/sweep_deskew.h"
 #include "scene/camera.h"
 
 namespace lvba {
@@ -28,6 +29,9 @@ struct LidarFrame {
   std::string scan_path;
   // True for frames between camera keyframes: they feed the LiDAR map only.
   bool keyframe = true;
+  // Motion during the sweep when the scan file is not motion-compensated (KITTI raw); read the
+  // scan with ReadFrameScan (dataset/frame_scan.h), which applies it.
+  std::optional<SweepMotion> sweep;
 };
 
 struct CameraFrame {

@@ -117,12 +117,35 @@ Dataset ReadKittiRaw(const std::string& drive_dir_in) {
   const std::vector<double> scan_times = ReadTimestamps(drive_dir + "/velodyne_points/timestamps.txt");
   const std::vector<std::string> scans = SortedFilesWithExtension(drive_dir + "/velodyne_points/data", ".bin");
   CheckCount(drive_dir + "/velodyne_points/timestamps.txt", scan_times.size(), drive_dir + "/velodyne_points/data", scans.size());
+  // KITTI's scans are not motion-compensated: each carries its sweep's motion from the OXTS
+  // trajectory (start and end times from timestamps_start/_end.txt), applied when it is read.
+  const std::string start_path = drive_dir + "/velodyne_points/timestamps_start.txt";
+  const std::string end_path = drive_dir + "/velodyne_points/timestamps_end.txt";
+  const bool has_sweeps = fs::exists(start_path) && fs::exists(end_path);
+  std::vector<double> sweep_start, sweep_end;
+  if (has_sweeps) {
+    sweep_start = ReadTimestamps(start_path);
+    sweep_end = ReadTimestamps(end_path);
+    CheckCount(start_path, sweep_start.size(), drive_dir + "/velodyne_points/data", scans.size());
+    CheckCount(end_path, sweep_end.size(), drive_dir + "/velodyne_points/data", scans.size());
+  } else {
+    dataset.warnings.push_back(drive_dir + "/velodyne_points: no timestamps_start/_end.txt, scans used without motion compensation");
+  }
   for (size_t i = 0; i < scans.size(); ++i) {
     if (fs::file_size(scans[i]) == 0) {
       dataset.warnings.push_back(scans[i] + ": empty scan, LiDAR frame skipped");
       continue;
     }
-    dataset.lidar_frames.push_back({scan_times[i], InterpolatePose(world_from_imu, scan_times[i]) * imu_from_velo, scans[i], true});
+    LidarFrame frame{scan_times[i], InterpolatePose(world_from_imu, scan_times[i]) * imu_from_velo, scans[i], true, {}};
+    if (has_sweeps && sweep_end[i] > sweep_start[i] && scan_times[i] >= sweep_start[i] && scan_times[i] <= sweep_end[i]) {
+      const Rigid3d ref_from_world = frame.world_from_lidar.Inverse();
+      SweepMotion motion;
+      motion.ref_from_start = ref_from_world * InterpolatePose(world_from_imu, sweep_start[i]) * imu_from_velo;
+      motion.ref_from_end = ref_from_world * InterpolatePose(world_from_imu, sweep_end[i]) * imu_from_velo;
+      motion.reference_fraction = (scan_times[i] - sweep_start[i]) / (sweep_end[i] - sweep_start[i]);
+      frame.sweep = motion;
+    }
+    dataset.lidar_frames.push_back(frame);
   }
 
   const std::vector<double> image_times = ReadTimestamps(drive_dir + "/image_02/timestamps.txt");

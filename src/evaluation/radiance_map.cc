@@ -6,7 +6,7 @@
 
 #include "geometry/voxel_key.h"
 #include "image/image_io.h"
-#include "lidar/scan_io.h"
+#include "dataset/frame_scan.h"
 #include "util/nearest_in_time.h"
 #include "util/progress.h"
 
@@ -45,7 +45,7 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
                                            [&](size_t i) { return dataset.camera_frames[i].timestamp; })];
     const ImageRgb8 image = ReadImageRgb8(dataset.camera_frames[c].image_path);
     const Rigid3d cam_from_lidar = world_from_cam[c].Inverse() * world_from_lidar[s];
-    const Scan scan = ReadScan(frame.scan_path).points;
+    const Scan scan = ReadFrameScan(frame).points;
     std::vector<ColouredPoint>& out = per_scan[s];
     for (const LidarPoint& p : scan) {
       const Eigen::Vector3d pc = cam_from_lidar * p.Position();

@@ -9,7 +9,7 @@
 #include <unordered_map>
 
 #include "geometry/voxel_key.h"
-#include "lidar/scan_io.h"
+#include "dataset/frame_scan.h"
 #include "util/atomic_directory.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -42,7 +42,7 @@ std::vector<MapPoint> VoxelCentroids(const Dataset& d, const std::vector<Rigid3d
   std::map<VoxelKey, Cell> cells;  // ordered: the output does not depend on threads or hashing
   Progress progress("export-colmap-pcd: scans", d.lidar_frames.size());
   for (size_t j = 0; j < d.lidar_frames.size(); ++j) {
-    const ScanReadResult scan = ReadScan(d.lidar_frames[j].scan_path);
+    const ScanReadResult scan = ReadFrameScan(d.lidar_frames[j]);
     const Eigen::Vector3d sensor = world_from_lidar[j].translation;
     for (const LidarPoint& p : scan.points) {
       const double r = p.Position().norm();
