@@ -73,6 +73,10 @@ TEST_F(Run, WritesEveryOutputAndMetricsImprove) {
     for (const char* key : {"psnr", "ssim", "coverage", "n_images"}) EXPECT_TRUE(m[stage].contains(key)) << stage << key;
   }
   EXPECT_GT(m["final"]["psnr"].get<double>(), m["initial"]["psnr"].get<double>() + 1.0);
+  EXPECT_TRUE(report["guards"]["lidar_ba_optimised"].get<bool>());
+  EXPECT_TRUE(report["guards"]["visual_frames_kept_at_input"].empty());
+  ASSERT_FALSE(report["stages"].empty());
+  EXPECT_GT(report["stages"][0]["peak_rss_mib"].get<double>(), 0.0);
   EXPECT_GT(m["final"]["ssim"].get<double>(), m["initial"]["ssim"].get<double>());
   const auto& errors = report["evaluations"];
   EXPECT_LT(errors["final"]["pose_errors"]["rotation_deg"]["aligned"]["median"].get<double>(),

@@ -25,7 +25,7 @@ class StageClock {
   }
   ~StageClock() {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    result_->timings.push_back({stage_, s});
+    result_->timings.push_back({stage_, s, PeakResidentMiB()});
     char line[160];
     std::snprintf(line, sizeof(line), "%s: done in %.1f s (peak memory %.0f MiB)", stage_.c_str(), s, PeakResidentMiB());
     log_->Info(line);
@@ -96,6 +96,8 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
   result.plane_voxels = lidar.ba.plane_voxels;
   result.plane_points = lidar.plane_points.size();
   result.lidar_lm_iterations = lidar.ba.lm_iterations;
+  result.lidar_ba_optimised = lidar.ba.optimised;
+  result.lidar_fixed_scans = lidar.ba.fixed_scans;
   result.world_from_lidar = lidar.world_from_lidar;
   result.world_from_cam = lidar.world_from_cam;
   result.exposures = ones;

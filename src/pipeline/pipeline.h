@@ -19,6 +19,7 @@ namespace lvba {
 struct StageTiming {
   std::string stage;
   double seconds = 0;
+  double peak_rss_mib = 0;  // of the process at the stage's end
 };
 
 struct RunResult {
@@ -30,6 +31,9 @@ struct RunResult {
   size_t plane_voxels = 0, plane_points = 0, local_points = 0, global_points = 0, residual_blocks = 0;
   int lidar_lm_iterations = 0, visual_lm_iterations = 0;
   std::vector<uint32_t> flagged_frames;
+  // LiDAR BA guards: false when it kept the input poses; scans held at their input pose.
+  bool lidar_ba_optimised = false;
+  std::vector<int> lidar_fixed_scans;
   // The visual BA's shared prior correction D (cam_from_cam'); lidar_from_cam' = lidar_from_cam * D^-1.
   Rigid3d extrinsic_correction, refined_lidar_from_cam;
   std::vector<StageTiming> timings;

@@ -48,6 +48,10 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
                  {"lidar_lm_iterations", r.lidar_lm_iterations},
                  {"visual_lm_iterations", r.visual_lm_iterations}};
   j["flagged_frames"] = r.flagged_frames;
+  j["guards"] = {{"lidar_ba_optimised", r.lidar_ba_optimised},
+                 {"lidar_ba_skipped", options.lidar.skip_ba},
+                 {"lidar_fixed_scans", r.lidar_fixed_scans},
+                 {"visual_frames_kept_at_input", r.flagged_frames}};
   // Eigen is column-major: the transpose's storage is the matrix row by row (rig.yaml's order).
   const Eigen::Matrix4d transposed = r.refined_lidar_from_cam.ToMatrix4d().transpose();
   const std::vector<double> refined_rows(transposed.data(), transposed.data() + 16);
@@ -63,6 +67,11 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
   for (const StageTiming& t : r.timings) timings[t.stage] = t.seconds, total += t.seconds;
   timings["total"] = total;
   j["timings_s"] = timings;
+  nlohmann::json stages = nlohmann::json::array();
+  for (const StageTiming& t : r.timings) {
+    stages.push_back({{"stage", t.stage}, {"seconds", t.seconds}, {"peak_rss_mib", t.peak_rss_mib}});
+  }
+  j["stages"] = stages;
   j["peak_rss_mib"] = r.peak_rss_mib;
   j["options_yaml"] = ConfigToYaml(options);
   j["warnings"] = r.warnings;

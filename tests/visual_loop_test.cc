@@ -1,0 +1,59 @@
+// Global scene points (paper II-C-3) on a loop: a handheld rig circles a courtyard block and comes
+// back to its start. With global points the frames that revisit the start are tied to the early
+// frames through the visibility voxel map; without, only to their +-3 neighbours.
+
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+#include "dataset/dataset_loader.h"
+#include "evaluation/pose_metrics.h"
+#include "pipeline/pipeline.h"
+#include "simulator/simulator.h"
+#include "support/temp_dir.h"
+
+namespace lvba {
+namespace {
+
+TEST(VisualLoop, GlobalScenePointsAlignTheRevisitBetter) {
+  testing::TempDir dir;
+  SimulatorOptions s;
+  s.frames = 60;
+  s.width = 320, s.height = 240;
+  s.trajectory = "loop";
+  s.pose_noise_m = 0.05, s.pose_noise_deg = 0.5;
+  s.seed = 5;
+  Simulate(s, dir / "loop");
+  DatasetLoadOptions load;
+  load.select_keyframes = false;
+  const Dataset d = LoadDataset(dir / "loop", load);
+  RunOptions with;
+  RunOptions without = with;
+  without.visual.global_points = false;
+  const RunResult a = RunPipeline(d, with, dir / "with");
+  const RunResult b = RunPipeline(d, without, dir / "without");
+  ASSERT_TRUE(a.final && b.final);
+  EXPECT_GT(a.global_points, 0u);
+  EXPECT_EQ(b.global_points, 0u);
+  const std::vector<Rigid3d>& gt = d.ground_truth->world_from_cam;
+  auto revisit_error = [&](const RunResult& r) {
+    double sum = 0;
+    for (size_t i = gt.size() - 8; i < gt.size(); ++i) sum += TranslationDifference(r.world_from_cam[i], gt[i]);
+    return sum / 8;
+  };
+  auto revisit_psnr = [&](const RunResult& r) {
+    double sum = 0;
+    for (size_t i = r.final->images.size() - 8; i < r.final->images.size(); ++i) sum += r.final->images[i].psnr;
+    return sum / 8;
+  };
+  // Measured: aligned median 1.57 vs 2.71 cm, revisit frames 3.43 vs 3.78 cm and 23.25 vs
+  // 23.21 dB (deterministic for a thread count; CI has the same two cores).
+  EXPECT_LT(a.final->pose_errors->translation_aligned.median, b.final->pose_errors->translation_aligned.median);
+  EXPECT_LT(revisit_error(a), revisit_error(b));
+  EXPECT_GT(revisit_psnr(a), revisit_psnr(b));
+  // Both still improve on the start.
+  EXPECT_LT(a.final->pose_errors->translation_aligned.median, a.after_lidar_ba->pose_errors->translation_aligned.median);
+}
+
+}  // namespace
+}  // namespace lvba
