@@ -72,9 +72,12 @@ TEST_F(RunFaults, AKilledRunLeavesTheEarlierOutputAsItWas) {
     if (e.is_regular_file()) after[e.path().string()] = Slurp(e.path().string());
   }
   EXPECT_TRUE(before == after) << "the earlier output changed";
-  // A re-run after the kill works and replaces it.
+  // A re-run after the kill works, replaces it and clears the killed run's temporary folder.
   EXPECT_EQ(Run(out).exit_code, 0);
   EXPECT_TRUE(fs::is_regular_file(out + "/report.json"));
+  for (const auto& e : fs::directory_iterator(dir_.path())) {
+    EXPECT_EQ(e.path().filename().string().find("out.tmp-"), std::string::npos) << e.path();
+  }
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 #pragma once
 // Builds an output folder next to its final place and swaps it in on Commit(), so a failed or
 // interrupted run leaves an earlier good output untouched and never a half-written one. Without
-// Commit() the temporary folder is removed.
+// Commit() the temporary folder is removed; one left by a killed process is removed by the next
+// AtomicDirectory for the same path.
 
 #include <string>
 
