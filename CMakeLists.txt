@@ -33,6 +33,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_subdirectory(src)
 add_subdirectory(colmap_io)
 add_subdirectory(lidar)
+add_subdirectory(bench/micro)
 
 
 add_executable(lvba src/cli/main.cc)

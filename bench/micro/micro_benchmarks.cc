@@ -1,0 +1,99 @@
+// Micro-benchmarks of the three hot paths (Google Benchmark; run by bench/micro.sh, never by the
+// tests): the photometric residual + Jacobian per patch size, the BALM2 plane cost + Hessian per
+// plane voxel (by scans in the voxel), and the evaluator's splat renderer.
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "evaluation/map_renderer.h"
+#include "lidar/plane_cost.h"
+#include "visual/photometric_cost.h"
+
+namespace lvba {
+namespace {
+
+Camera TestCamera(int w, int h) {
+  Camera c;
+  c.camera_id = 1;
+  c.model_id = CameraModelId::kPinhole;
+  c.width = w, c.height = h;
+  c.params = {0.8 * w, 0.8 * w, 0.5 * w, 0.5 * h};
+  return c;
+}
+
+void BM_PhotometricResidualAndJacobian(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Camera camera = TestCamera(640, 480);
+  FloatImage target;
+  target.width = 640, target.height = 480;
+  target.rgb.resize(size_t(640) * 480 * 3);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(0, 255);
+  for (float& v : target.rgb) v = u(rng);
+  ReferencePatch patch;
+  patch.point = Eigen::Vector3d(0.1, -0.2, 8.0);
+  patch.normal = Eigen::Vector3d(0.1, 0.0, -1.0).normalized();
+  const Eigen::Vector2d centre = camera.ImgFromCam(patch.point);
+  for (int dy = -n / 2; dy <= n / 2; ++dy)
+    for (int dx = -n / 2; dx <= n / 2; ++dx) {
+      patch.rays.push_back(camera.CamFromImg(centre + Eigen::Vector2d(dx, dy)));
+      patch.colors.push_back(Eigen::Vector3d(100, 120, 140));
+    }
+  const PhotometricCost cost(&patch, &target, &camera, 0, 2.0);
+  double ref[7], tgt[7], eps_r = 1.0, eps_t = 1.1;
+  PoseToBlock(Rigid3d(), ref);
+  PoseToBlock(Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY())), Eigen::Vector3d(0.3, 0, 0.2)), tgt);
+  const double* params[4] = {ref, tgt, &eps_r, &eps_t};
+  std::vector<double> residuals(cost.num_residuals());
+  std::vector<double> j0(7 * residuals.size()), j1(7 * residuals.size()), j2(residuals.size()), j3(residuals.size());
+  double* jacobians[4] = {j0.data(), j1.data(), j2.data(), j3.data()};
+  for (auto _ : state) {
+    cost.Evaluate(params, residuals.data(), jacobians);
+    benchmark::DoNotOptimize(residuals.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["residuals"] = double(residuals.size());
+}
+BENCHMARK(BM_PhotometricResidualAndJacobian)->Arg(3)->Arg(5)->Arg(7)->Arg(9);
+
+void BM_PlaneCostAndHessian(benchmark::State& state) {
+  const int scans = static_cast<int>(state.range(0));
+  std::mt19937 rng(2);
+  std::normal_distribution<double> noise(0, 0.01);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::vector<PointCluster> clusters(scans);
+  for (PointCluster& c : clusters) {
+    for (int k = 0; k < 30; ++k) c.Add(Eigen::Vector3d(u(rng), u(rng), noise(rng)));
+  }
+  for (auto _ : state) {
+    const PlaneCostDerivatives d = PlaneCostWithDerivatives(clusters);
+    benchmark::DoNotOptimize(d.cost);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PlaneCostAndHessian)->Arg(2)->Arg(5)->Arg(10)->Arg(20);
+
+void BM_RenderRadianceMap(benchmark::State& state) {
+  const size_t points = static_cast<size_t>(state.range(0));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-10, 10), d(2, 40), c(0, 255);
+  RadianceMap map;
+  for (size_t k = 0; k < points; ++k) {
+    map.xyz.push_back(Eigen::Vector3f(u(rng), u(rng) * 0.3f, d(rng)));
+    map.radiance.push_back(Eigen::Vector3f(c(rng), c(rng), c(rng)));
+  }
+  const Camera camera = TestCamera(1242, 375);
+  RenderOptions o;
+  for (auto _ : state) {
+    const RenderedImage r = RenderRadianceMap(map, camera, Rigid3d(), 1.0, o);
+    benchmark::DoNotOptimize(r.valid.data());
+  }
+  state.SetItemsProcessed(state.iterations() * points);
+}
+BENCHMARK(BM_RenderRadianceMap)->Arg(100000)->Arg(600000);
+
+}  // namespace
+}  // namespace lvba
+
+BENCHMARK_MAIN();
