@@ -54,10 +54,8 @@ t_colmap=$(elapsed "$t0" "$(now)")
 "$lvba" align-model --dataset "$dataset" "${extra[@]}" --model "$out/colmap/adjusted" --out "$out/colmap/aligned" >> "$out/colmap/log.txt"
 
 echo "== lvba eval of each"
-"$lvba" eval --dataset "$dataset" "${extra[@]}" --out "$out/eval_input" > /dev/null 2>&1
+eval_input_and_lvba "$dataset" "$out" "${extra[@]}"
 "$lvba" eval --dataset "$dataset" "${extra[@]}" --model "$out/colmap/aligned" --out "$out/eval_colmap" > /dev/null 2>&1
-"$lvba" eval --dataset "$dataset" "${extra[@]}" --model "$out/lvba/sparse/0" --lidar-poses "$out/lvba/poses/lidar_poses.txt" \
-  --out "$out/eval_lvba" > /dev/null 2>&1
 
 {
   eval_header

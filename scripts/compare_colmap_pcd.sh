@@ -57,11 +57,9 @@ t_pcd=$(elapsed "$t0" "$(now)")
 "$lvba" import-colmap-pcd --dataset "$dataset" "${extra[@]}" --model "$out/pcd/sparse/0" --out "$out/pcd/ours" >> "$out/pcd/log.txt"
 
 echo "== lvba eval of each"
-"$lvba" eval --dataset "$dataset" "${extra[@]}" --out "$out/eval_input" > /dev/null 2>&1
+eval_input_and_lvba "$dataset" "$out" "${extra[@]}"
 "$lvba" eval --dataset "$dataset" "${extra[@]}" --model "$out/pcd/ours" --lidar-poses "$out/lvba/poses/lidar_poses.txt" \
   --out "$out/eval_pcd" > /dev/null 2>&1
-"$lvba" eval --dataset "$dataset" "${extra[@]}" --model "$out/lvba/sparse/0" --lidar-poses "$out/lvba/poses/lidar_poses.txt" \
-  --out "$out/eval_lvba" > /dev/null 2>&1
 
 {
   eval_header

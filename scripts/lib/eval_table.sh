@@ -10,3 +10,12 @@ eval_header() {
 }
 now() { date +%s.%N; }
 elapsed() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", b - a }'; }
+# eval_input_and_lvba DATASET OUT EXTRA...: `lvba eval` of the input poses and of lvba's result
+# (its model, exposures and LiDAR poses) into OUT/eval_input and OUT/eval_lvba.
+eval_input_and_lvba() {
+  local dataset=$1 out=$2
+  shift 2
+  "$lvba" eval --dataset "$dataset" "$@" --out "$out/eval_input" > /dev/null 2>&1
+  "$lvba" eval --dataset "$dataset" "$@" --model "$out/lvba/sparse/0" --lidar-poses "$out/lvba/poses/lidar_poses.txt" \
+    --out "$out/eval_lvba" > /dev/null 2>&1
+}

@@ -17,6 +17,7 @@
 #include "evaluation/evaluator.h"
 #include "geometry/timed_pose.h"
 #include "pipeline/lidar_stage.h"
+#include "pipeline/run_outputs.h"
 #include "util/atomic_directory.h"
 #include "util/atomic_file.h"
 
@@ -212,14 +213,7 @@ void AddLidarBA(CLI::App* app) {
     for (double& s : sizes) s = std::max(s, opt->stage.ba.voxels.root_voxel_size);
     const LidarStageResult r = RunLidarStage(dataset, opt->stage);
     AtomicDirectory out(opt->out);
-    std::filesystem::create_directories(out.path() + "/poses");
-    std::vector<TimedPose> lidar, cams;
-    for (size_t j = 0; j < dataset.lidar_frames.size(); ++j) lidar.push_back({dataset.lidar_frames[j].timestamp, r.world_from_lidar[j]});
-    for (size_t i = 0; i < dataset.camera_frames.size(); ++i) {
-      cams.push_back({dataset.camera_frames[i].timestamp + dataset.rig.time_offset, r.world_from_cam[i]});
-    }
-    WriteTumFile(out.path() + "/poses/lidar_poses.txt", lidar);
-    WriteTumFile(out.path() + "/poses/camera_poses.txt", cams);
+    WritePoseFiles(out.path(), dataset, r.world_from_lidar, r.world_from_cam);
     WritePlanePointsPly(out.path() + "/plane_points.ply", r.plane_points);
     nlohmann::json report = {{"lidar_ba",
                               {{"optimised", r.ba.optimised}, {"plane_voxels", r.ba.plane_voxels},

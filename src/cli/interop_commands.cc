@@ -34,15 +34,9 @@ void AddExportColmapPcd(CLI::App* app) {
     std::vector<Rigid3d> lidar;
     for (const LidarFrame& f : d.lidar_frames) lidar.push_back(f.world_from_lidar);
     if (!opt->lidar_poses.empty()) {
-      const std::vector<TimedPose> tum = ReadTumFile(opt->lidar_poses);
-      for (size_t j = 0; j < d.lidar_frames.size(); ++j) {
-        const size_t k = NearestPoseIndex(tum, d.lidar_frames[j].timestamp);
-        if (std::abs(tum[k].timestamp - d.lidar_frames[j].timestamp) > 1e-3) {
-          throw FormatError(opt->lidar_poses + ": no pose within 1 ms of LiDAR frame t=" +
-                            std::to_string(d.lidar_frames[j].timestamp));
-        }
-        lidar[j] = tum[k].world_from_sensor;
-      }
+      std::vector<double> times;
+      for (const LidarFrame& f : d.lidar_frames) times.push_back(f.timestamp);
+      lidar = PosesAtTimes(opt->lidar_poses, times, "LiDAR frame");
     }
     const ColmapPcdExportSummary s = ExportColmapPcd(d, lidar, opt->exp, opt->out);
     std::printf("export-colmap-pcd: %zu map points, %zu images -> %s\n", s.map_points, d.camera_frames.size(),

@@ -94,4 +94,19 @@ void CheckTimestampsIncrease(const std::vector<TimedPose>& poses, const std::str
   }
 }
 
+std::vector<Rigid3d> PosesAtTimes(const std::string& tum_path, const std::vector<double>& times, const std::string& what) {
+  const std::vector<TimedPose> poses = ReadTumFile(tum_path);
+  if (poses.empty()) throw FormatError(tum_path + ": no poses");
+  std::vector<Rigid3d> out;
+  for (size_t i = 0; i < times.size(); ++i) {
+    const TimedPose& p = poses[NearestPoseIndex(poses, times[i])];
+    if (std::abs(p.timestamp - times[i]) > 1e-3) {
+      throw FormatError(tum_path + ": no pose within 1 ms of " + what + " " + std::to_string(i) + " (t=" +
+                        std::to_string(times[i]) + ")");
+    }
+    out.push_back(p.world_from_sensor);
+  }
+  return out;
+}
+
 }  // namespace lvba

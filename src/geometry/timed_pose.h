@@ -25,6 +25,9 @@ std::vector<TimedPose> ReadTumFile(const std::string& path);
 // Written atomically (temporary file, then rename).
 // ReadTumFile that also demands `expected` poses ("... but there are N <of_what>").
 std::vector<TimedPose> ReadTumFileWithCount(const std::string& path, size_t expected, const std::string& of_what);
+// The poses of a TUM file at the given times, each within 1 ms of a line; throws FormatError
+// naming the file and the first `what` (e.g. "LiDAR frame") without one.
+std::vector<Rigid3d> PosesAtTimes(const std::string& tum_path, const std::vector<double>& times, const std::string& what);
 // Throws FormatError naming the file and the first pose whose time does not increase.
 void CheckTimestampsIncrease(const std::vector<TimedPose>& poses, const std::string& path);
 void WriteTumFile(const std::string& path, const std::vector<TimedPose>& poses);

@@ -73,10 +73,13 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
   for (const LidarFrame& f : d.lidar_frames) input_lidar.push_back(f.world_from_lidar);
   for (const CameraFrame& f : d.camera_frames) input_cam.push_back(f.world_from_cam);
   const std::vector<double> ones(d.camera_frames.size(), 1.0);
-  // report.html shows rendered-vs-raw panels of about four frames, before and after.
+  // report.html shows rendered-vs-raw panels of about four frames, before and after the visual BA
+  // (none when it is skipped: there is no "after").
   const size_t panel_stride = std::max<size_t>(1, d.camera_frames.size() / 4);
+  const bool panels_wanted = options.evaluate && !options.skip_visual_ba;
   auto with_panels = [&](const std::string& which) {
     EvaluationOptions o = options.evaluation;
+    if (!panels_wanted) return o;
     o.dump_dir = out.path() + "/report_files/" + which;
     o.dump_stride = panel_stride;
     o.dump_map = false;
@@ -161,7 +164,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
   log.Info("outputs: " + std::to_string(result.counts.images) + " images, " + std::to_string(result.counts.points3D) +
            " points3D, " + std::to_string(result.counts.observations) + " observations -> " + out_dir);
   std::vector<std::string> panels;
-  if (result.initial && result.final && options.evaluate && !options.skip_visual_ba) {
+  if (panels_wanted) {
     for (size_t i = 0; i < d.camera_frames.size(); i += panel_stride) panels.push_back(d.camera_frames[i].name);
   }
   WriteHtmlReport(out.path() + "/report.html", result, d.root + " (" + d.format + ")", panels);

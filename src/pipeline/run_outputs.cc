@@ -104,18 +104,6 @@ size_t WriteSeedDatabase(const std::string& path, const Reconstruction& model, c
   return pairs.size();
 }
 
-void WritePoses(const std::string& dir, const RunProducts& p) {
-  const Dataset& d = *p.dataset;
-  std::vector<TimedPose> lidar, cams;
-  for (size_t j = 0; j < d.lidar_frames.size(); ++j) lidar.push_back({d.lidar_frames[j].timestamp, p.world_from_lidar[j]});
-  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
-    cams.push_back({d.camera_frames[i].timestamp + d.rig.time_offset, p.world_from_cam[i]});
-  }
-  fs::create_directories(dir + "/poses");
-  WriteTumFile(dir + "/poses/lidar_poses.txt", lidar);
-  WriteTumFile(dir + "/poses/camera_poses.txt", cams);
-}
-
 // Normal of the plane point in each voxel of the radiance map's grid, where there is one.
 std::vector<Eigen::Vector3f> MapNormals(const RadianceMap& map, const std::vector<PlanePoint>* plane_points,
                                         double voxel_size) {
@@ -168,6 +156,18 @@ void WriteMapPcd(const std::string& path, const RadianceMap& map, const std::vec
 
 }  // namespace
 
+void WritePoseFiles(const std::string& dir, const Dataset& d, const std::vector<Rigid3d>& world_from_lidar,
+                    const std::vector<Rigid3d>& world_from_cam) {
+  std::vector<TimedPose> lidar, cams;
+  for (size_t j = 0; j < d.lidar_frames.size(); ++j) lidar.push_back({d.lidar_frames[j].timestamp, world_from_lidar[j]});
+  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
+    cams.push_back({d.camera_frames[i].timestamp + d.rig.time_offset, world_from_cam[i]});
+  }
+  fs::create_directories(dir + "/poses");
+  WriteTumFile(dir + "/poses/lidar_poses.txt", lidar);
+  WriteTumFile(dir + "/poses/camera_poses.txt", cams);
+}
+
 ExportCounts WriteRunOutputs(const RunProducts& p, const std::string& dir, const std::string& final_dir) {
   const Dataset& d = *p.dataset;
   ExportCounts counts;
@@ -181,7 +181,7 @@ ExportCounts WriteRunOutputs(const RunProducts& p, const std::string& dir, const
   counts.matched_pairs = WriteSeedDatabase(dir + "/database.db", model, d);
   const std::string final_abs = fs::absolute(final_dir).lexically_normal().string();
   WriteProjectIni(dir + "/project.ini", {final_abs + "/database.db", ImageRoot(d), final_abs + "/sparse/0"});
-  WritePoses(dir, p);
+  WritePoseFiles(dir, d, p.world_from_lidar, p.world_from_cam);
   WriteExposuresFile(dir + "/exposures.txt", model);
   std::vector<bool> all(d.camera_frames.size(), true);
   const RadianceMap map = BuildRadianceMap(d, p.world_from_lidar, p.world_from_cam, p.exposures, all, p.map);

@@ -42,6 +42,11 @@ struct ExportCounts {
 // The model as exported: one camera (id 1), image i + 1 per camera frame.
 Reconstruction BuildExportModel(const RunProducts& products);
 
+// poses/lidar_poses.txt and poses/camera_poses.txt (TUM, the input timestamps; camera times on the
+// camera clock). Also used by `lvba lidar-ba`.
+void WritePoseFiles(const std::string& dir, const Dataset& dataset, const std::vector<Rigid3d>& world_from_lidar,
+                    const std::vector<Rigid3d>& world_from_cam);
+
 // Writes every file above into `dir` (the atomic output's temporary folder); `final_dir` is where
 // it will live, for the absolute paths in project.ini.
 ExportCounts WriteRunOutputs(const RunProducts& products, const std::string& dir, const std::string& final_dir);
