@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "lidar/plane_cost.h"
@@ -66,6 +67,15 @@ bool IsDegenerate(const Eigen::MatrixXd& h, size_t j, double ratio) {
   return false;
 }
 
+double PlanePointFraction(const std::vector<PlaneVoxel>& voxels, const std::vector<std::vector<Eigen::Vector3d>>& scans) {
+  size_t on_planes = 0, all = 0;
+  for (const PlaneVoxel& v : voxels) {
+    for (const auto& p : v.points) on_planes += p.size();
+  }
+  for (const auto& s : scans) all += s.size();
+  return all == 0 ? 0.0 : static_cast<double>(on_planes) / static_cast<double>(all);
+}
+
 }  // namespace
 
 std::string LidarBAOptions::Check() const {
@@ -78,6 +88,7 @@ std::string LidarBAOptions::Check() const {
   if (!(max_range > 0)) return "max_range must be positive";
   if (max_lm_iterations < 1) return "max_lm_iterations must be >= 1";
   if (min_planes < 1 || min_planes_per_scan < 0) return "min_planes must be >= 1 and min_planes_per_scan >= 0";
+  if (!(min_plane_point_fraction >= 0 && min_plane_point_fraction < 1)) return "min_plane_point_fraction must be in [0, 1)";
   if (!(degeneracy_ratio >= 0 && degeneracy_ratio < 1)) return "degeneracy_ratio must be in [0, 1)";
   return "";
 }
@@ -115,9 +126,20 @@ LidarBAResult RunLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scans,
     PlaneVoxelOptions vo = options.voxels;
     vo.root_voxel_size = sizes[outer];
     voxels = BuildPlaneVoxels(scans, poses, vo);
+    result.plane_point_fraction = PlanePointFraction(voxels, scans);
     if (static_cast<int>(voxels.size()) < options.min_planes) {
-      result.warnings.push_back("lidar ba: only " + std::to_string(voxels.size()) + " plane voxels (need " +
-                                std::to_string(options.min_planes) + "): input poses kept");
+      result.nothing_to_optimise = "lidar ba: only " + std::to_string(voxels.size()) + " plane voxels (need " +
+                                   std::to_string(options.min_planes) + "): input poses kept";
+    } else if (result.plane_point_fraction < options.min_plane_point_fraction) {
+      char text[200];
+      std::snprintf(text, sizeof(text),
+                    "lidar ba: only %.2f %% of the points lie on planes (need %.1f %%; unstructured scene?): "
+                    "input poses kept",
+                    100 * result.plane_point_fraction, 100 * options.min_plane_point_fraction);
+      result.nothing_to_optimise = text;
+    }
+    if (!result.nothing_to_optimise.empty()) {
+      result.warnings.push_back(result.nothing_to_optimise);
       return result;
     }
     std::vector<int> planes_per_scan(m, 0);

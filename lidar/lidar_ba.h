@@ -5,7 +5,7 @@
 // between outer iterations, optionally coarse to fine over root voxel sizes.
 //
 // Guards (each reported in LidarBAResult::warnings, and the poses handed back unchanged):
-//   - fewer than min_planes planes in total;
+//   - fewer than min_planes planes in total, or plane points below min_plane_point_fraction;
 //   - a degenerate problem: every scan's constraints leave a (near) null direction, e.g. a single
 //     plane or a corridor, where the solution would wander (a single degenerate scan is held fixed);
 //   - a final cost above the cost of the input poses (never return something worse).
@@ -28,6 +28,11 @@ struct LidarBAOptions {
   int max_lm_iterations = 30;    // per outer iteration
   int min_planes = 30;
   int min_planes_per_scan = 8;
+  // Fewer plane points than this fraction of all (downsampled) points means the "planes" are chance
+  // alignments in unstructured points (foliage, clutter): on such scans the eigenvalue test still
+  // passes a few 1 m voxels, and optimising them would pull the poses decimetres off. Structured
+  // scenes measure far above it (simulator 0.6-0.98, KITTI raw 0.8; volume scatter below 0.01).
+  double min_plane_point_fraction = 0.02;
   // A scan whose translation or rotation Hessian block has min/max eigenvalue below this is
   // degenerate (a plane or corridor leaves a direction free) and keeps its input pose.
   double degeneracy_ratio = 1e-3;
@@ -40,9 +45,12 @@ struct LidarBAResult {
   double initial_cost = 0, final_cost = 0;  // at the final voxelisation
   double initial_thickness = 0, final_thickness = 0;  // mean sqrt(lambda_min) over plane voxels (m)
   size_t plane_voxels = 0;
+  double plane_point_fraction = 0;  // of the scan points, in plane voxels (last voxelisation)
   int lm_iterations = 0;
   std::vector<std::string> warnings;
   std::vector<int> fixed_scans;  // held at their input pose (too few planes)
+  // Set when the scene gave nothing to optimise (too few plane voxels): the run is degraded.
+  std::string nothing_to_optimise;
 };
 
 // `scans[j]`: scan j's points in its own frame (already filtered); `initial_world_from_scan[j]`.

@@ -9,10 +9,12 @@
 #   kitti_0009   ../shared/data/kitti_raw/2011_09_26/2011_09_26_drive_0009_sync  examples/kitti_raw/config.yaml --frames 0:20
 #   street_gsp0  /tmp/sim  -  --no-global-points --no-keyframes
 # Writes OUT_ROOT/NAME/ per run, OUT_ROOT/results.csv (name,method,psnr,ssim,coverage,status) and
-# OUT_ROOT/results.md. Exit code: 0 when every run succeeded, 1 otherwise.
+# OUT_ROOT/results.md. status is ok, degraded (lvba exit 3: a stage had nothing to optimise, the
+# outputs hold its input poses) or failed. Exit code: 1 if any run failed, else 3 if any was
+# degraded, else 0.
 set -uo pipefail
 if [ $# -ne 2 ]; then
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 list=$1 root_out=$2
@@ -27,7 +29,7 @@ echo "name,method,psnr,ssim,coverage,status" > "$csv.tmp"
   echo "| sequence | input PSNR | input SSIM | LiDAR BA PSNR | LiDAR BA SSIM | LVBA PSNR | LVBA SSIM | status |"
   echo "|---|---|---|---|---|---|---|---|"
 } > "$md.tmp"
-failed=0
+failed=0 degraded=0
 line_number=0
 while IFS= read -r line || [ -n "$line" ]; do
   line_number=$((line_number + 1))
@@ -44,15 +46,20 @@ while IFS= read -r line || [ -n "$line" ]; do
   args=(run --dataset "$dataset" --quiet --out "$root_out/$name" "${options[@]}")
   [ "$config" != "-" ] && args+=(--config "$config")
   echo "== $name"
-  if "$lvba" "${args[@]}" > "$root_out/$name.txt" 2>&1; then
+  "$lvba" "${args[@]}" > "$root_out/$name.txt" 2>&1
+  rc=$?
+  if [ $rc -eq 0 ] || [ $rc -eq 3 ]; then
+    status=ok
+    [ $rc -eq 3 ] && status=degraded degraded=1
     report=$root_out/$name/report.json
     for pair in "input:initial" "LiDAR BA:after_lidar_ba" "LVBA:final"; do
       jq -r --arg n "$name" --arg m "${pair%%:*}" --arg k "${pair##*:}" \
-        '.metrics[$k] as $s | if $s == null then "\($n),\($m),,,,skipped" else "\($n),\($m),\($s.psnr),\($s.ssim),\($s.coverage),ok" end' \
+        --arg st "$status" \
+        '.metrics[$k] as $s | if $s == null then "\($n),\($m),,,,skipped" else "\($n),\($m),\($s.psnr),\($s.ssim),\($s.coverage),\($st)" end' \
         "$report" >> "$csv.tmp"
     done
-    jq -r --arg n "$name" 'def f(x; d): if x == null then "-" else (x * d | round / d | tostring) end;
-      .metrics as $m | "| \($n) | \(f($m.initial.psnr; 100)) | \(f($m.initial.ssim; 1000)) | \(f($m.after_lidar_ba.psnr; 100)) | \(f($m.after_lidar_ba.ssim; 1000)) | \(f($m.final.psnr; 100)) | \(f($m.final.ssim; 1000)) | ok |"' \
+    jq -r --arg n "$name" --arg st "$status" 'def f(x; d): if x == null then "-" else (x * d | round / d | tostring) end;
+      .metrics as $m | "| \($n) | \(f($m.initial.psnr; 100)) | \(f($m.initial.ssim; 1000)) | \(f($m.after_lidar_ba.psnr; 100)) | \(f($m.after_lidar_ba.ssim; 1000)) | \(f($m.final.psnr; 100)) | \(f($m.final.ssim; 1000)) | \($st) |"' \
       "$report" >> "$md.tmp"
   else
     echo "batch_run: $name failed: $(tail -n 1 "$root_out/$name.txt")"
@@ -64,4 +71,6 @@ done < "$list"
 mv "$csv.tmp" "$csv"
 mv "$md.tmp" "$md"
 cat "$md"
-exit $failed
+if [ $failed -ne 0 ]; then exit 1; fi
+if [ $degraded -ne 0 ]; then exit 3; fi
+exit 0

@@ -9,6 +9,9 @@ if [ "${1:-}" = "--asan" ]; then
   build_dir=build-asan
   setup_args=(--asan)
   shift
+  # Any report fails the test that triggered it: UBSan otherwise prints and carries on.
+  export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+  export ASAN_OPTIONS="detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 fi
 bash scripts/setup.sh "${setup_args[@]}"
 export LVBA_DATA_DIR="${LVBA_DATA_DIR:-$(cd .. && pwd)/shared/data}"

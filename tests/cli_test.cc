@@ -30,6 +30,19 @@ TEST(Cli, BadInputIsOneClearLineAndExitOne) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
+TEST(Cli, UnwritableOutputFolderFailsBeforeAnyWork) {
+  testing::TempDir dir;
+  ASSERT_EQ(testing::RunCommand(kLvba + " simulate --out " + dir / "sim" + " --frames 4 --width 96 --height 72").exit_code, 0);
+  std::ofstream(dir / "file") << "a file, not a folder";
+  for (const std::string& out : {dir / "file/out", std::string("/proc/lvba-out")}) {
+    const auto result = testing::RunCommand(kLvba + " run --no-keyframes --dataset " + dir / "sim" + " --out " + out);
+    EXPECT_EQ(result.exit_code, 1) << result.output;
+    EXPECT_NE(result.output.find("lvba: error: " + out + ": cannot create the output folder"), std::string::npos)
+        << result.output;
+    EXPECT_EQ(result.output.find("lidar stage"), std::string::npos) << "work started before the check: " << result.output;
+  }
+}
+
 TEST(Cli, BadCommandLineExitsTwo) {
   EXPECT_EQ(testing::RunCommand(kLvba + " convert-model --output-type XML --input a --output b").exit_code, 2);
   EXPECT_EQ(testing::RunCommand(kLvba + " no-such-command").exit_code, 2);

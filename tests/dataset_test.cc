@@ -3,8 +3,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "dataset/dataset_loader.h"
 #include "dataset/folder_format.h"
+#include "image/image_io.h"
 #include "lidar/scan_io.h"
 #include "simulator/simulator.h"
 #include "support/temp_dir.h"
@@ -201,6 +206,74 @@ TEST_F(FolderDataset, UnreadableOrWrongSizeImagesAreErrors) {
                               "lidar_from_cam: [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]\n");
   error = LoadError(copy);
   EXPECT_NE(error.find("image is 160x120 but the camera is 200x120"), std::string::npos) << error;
+}
+
+// Rewrites `path` (a colour PNG) as grey and/or 16-bit, or at another size.
+void RewritePng(const std::string& path, bool grey, bool sixteen_bit, cv::Size size = {}) {
+  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+  if (grey) cv::cvtColor(image, image, cv::COLOR_BGR2GRAY);
+  if (sixteen_bit) image.convertTo(image, CV_16U, 257.0);
+  if (size.width > 0) cv::resize(image, image, size);
+  ASSERT_TRUE(cv::imwrite(path, image)) << path;
+}
+
+TEST_F(FolderDataset, MixedImageSizesOrPixelFormatsNameTheOddImage) {
+  struct Case {
+    bool grey, sixteen_bit;
+    cv::Size size;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {false, false, {200, 150}, "000003.png: image is 200x150 but the camera is 160x120"},
+      {true, false, {}, "000003.png: 8-bit grey image, but"},
+      {false, true, {}, "000003.png: 16-bit colour image, but"},
+  };
+  for (const Case& c : cases) {
+    TempDir dir;
+    const std::string copy = Copy(dir);
+    RewritePng(copy + "/camera/images/000003.png", c.grey, c.sixteen_bit, c.size);
+    const std::string error = LoadError(copy);
+    EXPECT_NE(error.find(c.expected), std::string::npos) << error;
+    if (c.size.width == 0) EXPECT_NE(error.find("000000.png is 8-bit colour"), std::string::npos) << error;
+  }
+}
+
+TEST_F(FolderDataset, GreyAndSixteenBitRecordingsLoadWithAWarning) {
+  TempDir dir;
+  const std::string copy = Copy(dir);
+  for (const auto& entry : fs::directory_iterator(copy + "/camera/images")) RewritePng(entry.path(), true, true);
+  const Dataset d = LoadDataset(copy, AllFrames());
+  EXPECT_EQ(d.camera_frames.size(), 8u);
+  std::string all;
+  for (const std::string& w : d.warnings) all += w + "\n";
+  EXPECT_NE(all.find("grey images; read as three equal channels"), std::string::npos) << all;
+  EXPECT_NE(all.find("16-bit images; scaled to 8 bits"), std::string::npos) << all;
+  // Scaled, not clipped: a 16-bit grey value v*257 reads back as v in every channel.
+  const ImageRgb8 colour = ReadImageRgb8(Source() + "/camera/images/000002.png");
+  const ImageRgb8 grey = ReadImageRgb8(copy + "/camera/images/000002.png");
+  const uint8_t* c = colour.At(40, 30);
+  const uint8_t* g = grey.At(40, 30);
+  EXPECT_EQ(g[0], g[1]);
+  EXPECT_EQ(g[1], g[2]);
+  EXPECT_NEAR(g[0], 0.299 * c[0] + 0.587 * c[1] + 0.114 * c[2], 1.5);
+}
+
+TEST_F(FolderDataset, TruncatedImagesAndScansNameTheFile) {
+  TempDir dir;
+  const std::string copy = Copy(dir);
+  const std::string png = copy + "/camera/images/000005.png";
+  const auto png_size = fs::file_size(png);
+  fs::resize_file(png, png_size / 2);
+  EXPECT_NE(LoadError(copy).find("000005.png: not a decodable image"), std::string::npos) << LoadError(copy);
+  fs::copy_file(Source() + "/camera/images/000005.png", png, fs::copy_options::overwrite_existing);
+  const std::string bin = copy + "/lidar/scans/000002.bin";
+  fs::resize_file(bin, fs::file_size(bin) - 5);
+  try {
+    ReadScan(bin);
+    ADD_FAILURE() << "a truncated .bin was read";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("000002.bin: KITTI .bin size"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(FolderDataset, EmptyScansAreSkippedWithAWarning) {

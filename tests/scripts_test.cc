@@ -54,11 +54,17 @@ TEST_F(Scripts, CompareColmapPcdStopsCleanlyWithoutTheBinary) {
 }
 
 TEST_F(Scripts, BatchRunCollectsReportsAndGoesOnPastAFailure) {
+  // "unrefined": a config no scene can satisfy makes the LiDAR BA find nothing to optimise (exit 3).
+  std::ofstream(dir_ / "no_planes.yaml") << "lidar:\n  min_planes: 100000000\n";
   std::ofstream(dir_ / "list.txt") << "# name dataset config options\n"
                                    << "good " << dir_ / "sim" << " - --no-keyframes --skip-visual-ba\n"
+                                   << "unrefined " << dir_ / "sim" << " " << dir_ / "no_planes.yaml"
+                                   << " --no-keyframes --skip-visual-ba\n"
                                    << "bad " << dir_ / "missing" << "\n";
   const auto r = testing::RunCommand(kEnv + "bash " + kSource + "/scripts/batch_run.sh " + dir_ / "list.txt" + " " + dir_ / "batch");
   EXPECT_EQ(r.exit_code, 1) << r.output;  // one run failed
+  EXPECT_NE(Slurp(dir_ / "batch/results.csv").find("unrefined,LiDAR BA,"), std::string::npos);
+  EXPECT_NE(Slurp(dir_ / "batch/results.md").find("| degraded |"), std::string::npos) << Slurp(dir_ / "batch/results.md");
   const std::string csv = Slurp(dir_ / "batch/results.csv");
   EXPECT_NE(csv.find("good,input,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("good,LiDAR BA,"), std::string::npos) << csv;

@@ -32,6 +32,9 @@ namespace {
 
 constexpr const char* kVersion = "0.1.0";
 
+// Set by a command that succeeded with a caveat (kExitDegraded); 0 otherwise.
+int exit_code = 0;
+
 void AddConvertModel(CLI::App* app) {
   auto* cmd = app->add_subcommand(
       "convert-model",
@@ -216,7 +219,9 @@ void AddLidarBA(CLI::App* app) {
     WritePoseFiles(out.path(), dataset, r.world_from_lidar, r.world_from_cam);
     WritePlanePointsPly(out.path() + "/plane_points.ply", r.plane_points);
     nlohmann::json report = {{"lidar_ba",
-                              {{"optimised", r.ba.optimised}, {"plane_voxels", r.ba.plane_voxels},
+                              {{"optimised", r.ba.optimised},
+                               {"plane_voxels", r.ba.plane_voxels},
+                               {"plane_point_fraction", r.ba.plane_point_fraction},
                                {"cost_before", r.ba.initial_cost}, {"cost_after", r.ba.final_cost},
                                {"thickness_before_m", r.ba.initial_thickness}, {"thickness_after_m", r.ba.final_thickness},
                                {"lm_iterations", r.ba.lm_iterations}, {"fixed_scans", r.ba.fixed_scans}}},
@@ -267,7 +272,9 @@ int RunCommandLine(int argc, char** argv) {
     return 1;
   }
   if (app.get_subcommands().empty()) std::cout << app.help();
-  return 0;
+  return exit_code;
 }
+
+void SetExitCode(int code) { exit_code = code; }
 
 }  // namespace lvba

@@ -1,9 +1,12 @@
 #pragma once
 // The lvba command line: one CLI11 app with a subcommand per stage. Exceptions become one line on
-// stderr and a non-zero exit code (1: bad input or failed stage, 2: bad command line).
+// stderr and a non-zero exit code (1: bad input or failed stage, 2: bad command line; 3: `run`/`demo`
+// completed but some stage had nothing to optimise, see kExitDegraded).
 
 namespace lvba {
 
 int RunCommandLine(int argc, char** argv);
+// The exit code RunCommandLine returns when the command succeeds (default 0).
+void SetExitCode(int code);
 
 }  // namespace lvba

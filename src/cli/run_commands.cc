@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/commands.h"
 #include "cli/dataset_args.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_config.h"
@@ -110,6 +111,15 @@ void PrintWhere(const std::string& out) {
               out.c_str(), out.c_str());
 }
 
+// A run whose stages found nothing to optimise still wrote every output (with the input poses);
+// it exits with its own code so that scripts can tell it from a refined result and from a failure.
+void ReportDegraded(const RunResult& r) {
+  if (r.degraded.empty()) return;
+  for (const std::string& reason : r.degraded) std::fprintf(stderr, "lvba: degraded: %s\n", reason.c_str());
+  std::fprintf(stderr, "lvba: outputs written, but not refined (exit code %d)\n", kExitDegraded);
+  SetExitCode(kExitDegraded);
+}
+
 }  // namespace
 
 void AddRun(CLI::App* app) {
@@ -135,6 +145,7 @@ void AddRun(CLI::App* app) {
     const RunResult r = RunPipeline(dataset, options, opt->out, inputs.dump());
     PrintTable(r);
     PrintWhere(opt->out);
+    ReportDegraded(r);
   });
 }
 
@@ -177,6 +188,7 @@ void AddDemo(CLI::App* app) {
                 opt->sim.width, opt->sim.height, dataset_dir.c_str());
     PrintTable(r);
     PrintWhere(opt->out + "/run");
+    ReportDegraded(r);
   });
 }
 

@@ -16,15 +16,39 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void ValidateImages(const Dataset& dataset) {
-  for (const CameraFrame& frame : dataset.camera_frames) {
-    const ImageRgb8 image = ReadImageRgb8(frame.image_path);
-    if (static_cast<uint64_t>(image.width) != dataset.rig.camera.width ||
-        static_cast<uint64_t>(image.height) != dataset.rig.camera.height) {
+std::string PixelFormatName(const ImageReadInfo& info) {
+  return std::to_string(info.source_bit_depth) + "-bit " + (info.source_channels == 1 ? "grey" : "colour");
+}
+
+// Every image decodes, has the camera's size and the first image's pixel format. A recording that
+// mixes grey and colour (or 8- and 16-bit) frames is almost always two cameras' images in one folder,
+// and their intensities are not comparable, so it is an error; a consistently grey or 16-bit
+// recording is fine (read as three equal channels / scaled to 8 bits) and gets a warning.
+void ValidateImages(Dataset* dataset) {
+  ImageReadInfo first;
+  std::string first_path;
+  for (const CameraFrame& frame : dataset->camera_frames) {
+    ImageReadInfo info;
+    const ImageRgb8 image = ReadImageRgb8(frame.image_path, &info);
+    if (static_cast<uint64_t>(image.width) != dataset->rig.camera.width ||
+        static_cast<uint64_t>(image.height) != dataset->rig.camera.height) {
       throw FormatError(frame.image_path + ": image is " + std::to_string(image.width) + "x" +
                         std::to_string(image.height) + " but the camera is " +
-                        std::to_string(dataset.rig.camera.width) + "x" + std::to_string(dataset.rig.camera.height));
+                        std::to_string(dataset->rig.camera.width) + "x" + std::to_string(dataset->rig.camera.height));
     }
+    info.source_channels = info.source_channels == 1 ? 1 : 3;  // alpha is dropped: RGBA counts as colour
+    if (first_path.empty()) {
+      first = info, first_path = frame.image_path;
+    } else if (info.source_channels != first.source_channels || info.source_bit_depth != first.source_bit_depth) {
+      throw FormatError(frame.image_path + ": " + PixelFormatName(info) + " image, but " + first_path + " is " +
+                        PixelFormatName(first) + " (expected one pixel format for the whole recording)");
+    }
+  }
+  if (first.source_channels == 1) {
+    dataset->warnings.push_back(first_path + ": grey images; read as three equal channels (the radiance map is grey)");
+  }
+  if (first.source_bit_depth == 16) {
+    dataset->warnings.push_back(first_path + ": 16-bit images; scaled to 8 bits (value / 257)");
   }
 }
 
@@ -134,7 +158,7 @@ Dataset LoadDataset(const std::string& dir, const DatasetLoadOptions& options) {
   if (dataset.lidar_frames.empty()) throw FormatError(dir + ": no LiDAR frames");
   if (dataset.camera_frames.empty()) throw FormatError(dir + ": no camera frames");
   SelectFrames(options, &dataset);
-  if (options.validate_images) ValidateImages(dataset);
+  if (options.validate_images) ValidateImages(&dataset);
   return dataset;
 }
 

@@ -96,7 +96,9 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
     lidar = RunLidarStage(d, options.lidar);
   }
   for (const std::string& w : lidar.warnings) log.Warn(w), result.warnings.push_back(w);
+  if (!lidar.ba.nothing_to_optimise.empty()) result.degraded.push_back(lidar.ba.nothing_to_optimise);
   result.plane_voxels = lidar.ba.plane_voxels;
+  result.plane_point_fraction = lidar.ba.plane_point_fraction;
   result.plane_points = lidar.plane_points.size();
   result.lidar_lm_iterations = lidar.ba.lm_iterations;
   result.lidar_ba_optimised = lidar.ba.optimised;
@@ -117,6 +119,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
       visual = RunVisualStage(d, lidar, options.visual);
     }
     for (const std::string& w : visual->ba.warnings) log.Warn(w), result.warnings.push_back(w);
+    if (!visual->ba.nothing_to_optimise.empty()) result.degraded.push_back(visual->ba.nothing_to_optimise);
     result.world_from_cam = visual->world_from_cam;
     result.exposures = visual->exposures;
     result.local_points = visual->ba.local_points;

@@ -29,6 +29,7 @@ struct RunResult {
   std::vector<double> exposures;
   ExportCounts counts;
   size_t plane_voxels = 0, plane_points = 0, local_points = 0, global_points = 0, residual_blocks = 0;
+  double plane_point_fraction = 0;
   int lidar_lm_iterations = 0, visual_lm_iterations = 0;
   std::vector<uint32_t> flagged_frames;
   // LiDAR BA guards: false when it kept the input poses; scans held at their input pose.
@@ -39,7 +40,13 @@ struct RunResult {
   std::vector<StageTiming> timings;
   double peak_rss_mib = 0;
   std::vector<std::string> warnings;
+  // Stages that found nothing to optimise (no planes, no texture) and kept their input poses. The
+  // outputs are complete but not refined: `lvba run` exits with kExitDegraded.
+  std::vector<std::string> degraded;
 };
+
+// `lvba run`'s exit code when the run completed but `RunResult::degraded` is not empty.
+constexpr int kExitDegraded = 3;
 
 // `inputs` is a free-form description (dataset path, format, config) copied into report.json.
 RunResult RunPipeline(const Dataset& dataset, const RunOptions& options, const std::string& out_dir,

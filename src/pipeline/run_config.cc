@@ -32,6 +32,8 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
       {"lidar.max_lm_iterations", "LM iterations per outer iteration", &l.ba.max_lm_iterations},
       {"lidar.min_planes", "plane voxels needed in total, else the input poses are kept", &l.ba.min_planes},
       {"lidar.min_planes_per_scan", "a scan seeing fewer planes keeps its input pose", &l.ba.min_planes_per_scan},
+      {"lidar.min_plane_point_fraction", "fewer plane points than this fraction of all points: unstructured scene, input poses kept",
+       &l.ba.min_plane_point_fraction},
       {"lidar.degeneracy_ratio", "Hessian block eigenvalue ratio below which a scan is degenerate", &l.ba.degeneracy_ratio},
       {"lidar.plane_point_spacing", "spacing of the plane points handed to the visual BA (m)", &l.plane_point_spacing},
       {"lidar.visibility_voxel_size", "global visibility voxel map cell (m), Sec. II-C-3a", &l.visibility.voxel_size},

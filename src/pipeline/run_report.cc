@@ -20,6 +20,9 @@ nlohmann::json Evaluation(const std::optional<EvaluationResult>& r) {
 std::string RunReportJson(const RunResult& r, const RunOptions& options, const std::string& inputs_json) {
   nlohmann::json j;
   j["inputs"] = nlohmann::json::parse(inputs_json);
+  // "degraded": complete outputs, but some stage found nothing to optimise (see "degraded").
+  j["status"] = r.degraded.empty() ? "ok" : "degraded";
+  j["degraded"] = r.degraded;
   nlohmann::json metrics, details;
   for (const auto& [key, eval] : {std::pair<const char*, const std::optional<EvaluationResult>*>{"initial", &r.initial},
                                   {"after_lidar_ba", &r.after_lidar_ba},
@@ -42,6 +45,7 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
                  {"map_points", r.counts.map_points},
                  {"plane_voxels", r.plane_voxels},
                  {"plane_points", r.plane_points},
+                 {"plane_point_fraction", r.plane_point_fraction},
                  {"scene_points", r.local_points},
                  {"global_scene_points", r.global_points},
                  {"residual_blocks", r.residual_blocks},

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numeric>
 #include <omp.h>
 
 #include "util/progress.h"
@@ -223,6 +224,17 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
     }
     return b;
   }();
+  if (result.residual_blocks == 0) {
+    // One clear warning instead of one per frame: there was nothing to optimise anywhere.
+    result.cam_from_world = initial;
+    result.exposures.assign(n, 1.0);
+    result.flagged_frames.resize(n);
+    std::iota(result.flagged_frames.begin(), result.flagged_frames.end(), 0u);
+    result.nothing_to_optimise = "visual ba: no scene point is seen by two frames (textureless images, or no LiDAR "
+                                 "plane points): input camera poses kept, exposures 1";
+    result.warnings.push_back(result.nothing_to_optimise);
+    return result;
+  }
   for (size_t i = 0; i < n; ++i) {
     const double moved = TranslationDifference(result.cam_from_world[i].Inverse(), initial[i].Inverse());
     const double turned = RotationDifferenceDeg(result.cam_from_world[i].rotation, initial[i].rotation);

@@ -61,6 +61,9 @@ struct VisualBAResult {
   int iterations = 0;
   double initial_cost = 0, final_cost = 0;
   std::vector<uint32_t> flagged_frames;  // kept their input pose (guard)
+  // Set when no frame could be refined (no scene points: textureless images or no plane points):
+  // every pose is the input pose and the run is degraded.
+  std::string nothing_to_optimise;
   std::vector<std::string> warnings;
 };
 
