@@ -10,7 +10,7 @@ PACKAGES=(
   libeigen3-dev libceres-dev libopencv-dev libpcl-dev libflann-dev
   libgtest-dev libgmock-dev libsqlite3-dev sqlite3
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev
-  colmap xvfb xauth jq
+  colmap xvfb xauth jq parallel
 )
 
 missing=()

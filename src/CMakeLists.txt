@@ -9,6 +9,7 @@ add_library(lvba_core
   util/atomic_directory.cc
   util/peak_memory.cc
   util/run_log.cc
+  util/process_pool.cc
   geometry/rigid3.cc
   geometry/timed_pose.cc
   camera/camera_model.cc
@@ -82,6 +83,10 @@ add_library(lvba_pipeline
   pipeline/run_options.cc
   pipeline/run_outputs.cc
   pipeline/run_report.cc
+  pipeline/run_steps.cc
+  pipeline/chunk_plan.cc
+  pipeline/chunk_merge.cc
+  pipeline/chunked_run.cc
   pipeline/visual_stage.cc
 )
 target_link_libraries(lvba_pipeline PUBLIC lvba_core lvba_dataset lvba_lidar lvba_visual lvba_evaluation PRIVATE lvba_image

@@ -255,6 +255,8 @@ int RunCommandLine(int argc, char** argv) {
   AddLidarBA(&app);
   AddRun(&app);
   AddDemo(&app);
+  AddChunkPlan(&app);
+  AddMergeChunks(&app);
   AddDefaultConfig(&app);
   AddExportColmapPcd(&app);
   AddImportColmapPcd(&app);

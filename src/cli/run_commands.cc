@@ -11,6 +11,7 @@
 
 #include "cli/commands.h"
 #include "cli/dataset_args.h"
+#include "pipeline/chunked_run.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_config.h"
 #include "simulator/simulator.h"
@@ -21,7 +22,7 @@ namespace lvba {
 
 namespace {
 
-// Switches shared by run and demo, applied over the config file.
+// Switches shared by run, demo and merge-chunks, applied over the config file.
 struct RunSwitches {
   std::string config;
   bool no_global_points = false, no_exposure = false, skip_lidar_ba = false, skip_visual_ba = false, no_eval = false;
@@ -38,6 +39,20 @@ void AddRunSwitches(CLI::App* cmd, RunSwitches* s) {
   cmd->add_flag("--no-eval", s->no_eval, "skip the before/after colorize-and-render evaluation");
   cmd->add_option("--threads", s->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", s->quiet, "no progress or log lines on stderr (OUT/lvba.log still has them)");
+}
+
+// The switches again as arguments, for the `lvba run` of each chunk.
+std::vector<std::string> ChildArgs(const RunSwitches& s, const DatasetArgs& data) {
+  std::vector<std::string> args;
+  if (!s.config.empty()) args.insert(args.end(), {"--config", std::filesystem::absolute(s.config).string()});
+  if (s.no_global_points) args.push_back("--no-global-points");
+  if (s.no_exposure) args.push_back("--no-exposure");
+  if (s.skip_lidar_ba) args.push_back("--skip-lidar-ba");
+  if (s.skip_visual_ba) args.push_back("--skip-visual-ba");
+  if (!data.load.initial_poses.empty()) {
+    args.insert(args.end(), {"--initial-poses", std::filesystem::absolute(data.load.initial_poses).string()});
+  }
+  return args;
 }
 
 RunOptions OptionsFrom(const RunSwitches& s) {
@@ -130,19 +145,40 @@ void AddRun(CLI::App* app) {
     DatasetArgs data;
     RunSwitches switches;
     std::string out;
+    ChunkedRunOptions chunked;
+    int chunk = 0;
   };
   auto opt = std::make_shared<Options>();
   AddDatasetOptions(cmd, &opt->data);
   AddRunSwitches(cmd, &opt->switches);
   cmd->add_option("--out", opt->out, "output folder (replaced atomically on success)")->required();
+  cmd->add_option("--chunk", opt->chunk,
+                  "long recordings: solve overlapping chunks of this many camera frames as separate processes, then "
+                  "merge (0: one problem)")
+      ->capture_default_str();
+  cmd->add_option("--overlap", opt->chunked.plan.overlap_frames, "frames shared by consecutive chunks")
+      ->capture_default_str();
+  cmd->add_option("--jobs", opt->chunked.jobs, "chunk processes at a time (threads are shared out among them)")
+      ->capture_default_str();
   cmd->callback([opt] {
     const RunOptions options = OptionsFrom(opt->switches);
     const Dataset dataset = LoadFromArgs(&opt->data);
     const nlohmann::json inputs = {{"dataset", std::filesystem::absolute(opt->data.dir).string()},
                                    {"format", dataset.format},
                                    {"frames", opt->data.frames},
+                                   {"images", opt->data.load.image_list},
+                                   {"chunk", opt->chunk},
                                    {"config", opt->switches.config}};
-    const RunResult r = RunPipeline(dataset, options, opt->out, inputs.dump());
+    RunResult r;
+    if (opt->chunk > 0) {
+      ChunkedRunOptions chunked = opt->chunked;
+      chunked.plan.chunk_frames = opt->chunk;
+      chunked.child_args = ChildArgs(opt->switches, opt->data);
+      chunked.threads_per_job = std::max(1, omp_get_max_threads() / std::max(1, chunked.jobs));
+      r = RunChunkedPipeline(dataset, options, chunked, opt->out, inputs.dump());
+    } else {
+      r = RunPipeline(dataset, options, opt->out, inputs.dump());
+    }
     PrintTable(r);
     PrintWhere(opt->out);
     ReportDegraded(r);
@@ -188,6 +224,70 @@ void AddDemo(CLI::App* app) {
                 opt->sim.width, opt->sim.height, dataset_dir.c_str());
     PrintTable(r);
     PrintWhere(opt->out + "/run");
+    ReportDegraded(r);
+  });
+}
+
+void AddChunkPlan(CLI::App* app) {
+  auto* cmd = app->add_subcommand(
+      "chunk-plan", "Split a long recording into overlapping chunks: OUT/chunk_NNN.images for one `lvba run --images` "
+                    "job each (GNU parallel, Slurm), then `lvba merge-chunks`");
+  struct Options {
+    DatasetArgs data;
+    ChunkPlanOptions plan;
+    std::string out;
+  };
+  auto opt = std::make_shared<Options>();
+  AddDatasetOptions(cmd, &opt->data);
+  cmd->add_option("--chunk", opt->plan.chunk_frames, "camera frames per chunk")->capture_default_str();
+  cmd->add_option("--overlap", opt->plan.overlap_frames, "frames shared by consecutive chunks")->capture_default_str();
+  cmd->add_option("--out", opt->out, "plan folder")->required();
+  cmd->callback([opt] {
+    opt->data.load.validate_images = false;  // the chunk jobs check their own images
+    const Dataset dataset = LoadFromArgs(&opt->data);
+    const ChunkPlan plan = PlanChunks(dataset, opt->plan);
+    WriteChunkPlan(opt->out, plan);
+    std::printf("chunk-plan: %zu chunks over %zu camera frames -> %s/chunk_*.images\n", plan.chunks.size(),
+                dataset.camera_frames.size(), opt->out.c_str());
+    std::printf("each: lvba run --dataset %s --format %s --images %s/chunk_NNN.images --no-keyframes --out "
+                "%s/run_NNN\nthen: lvba merge-chunks --plan %s --out OUT\n",
+                plan.dataset.c_str(), plan.format.c_str(), opt->out.c_str(), opt->out.c_str(), opt->out.c_str());
+  });
+}
+
+void AddMergeChunks(CLI::App* app) {
+  auto* cmd = app->add_subcommand(
+      "merge-chunks", "Merge the chunk runs of a `lvba chunk-plan` into the outputs of one run (poses, exposures, "
+                      "model, database, coloured map, report)");
+  struct Options {
+    RunSwitches switches;
+    std::string plan, out, initial_poses;
+    std::vector<std::string> runs;
+  };
+  auto opt = std::make_shared<Options>();
+  cmd->add_option("--plan", opt->plan, "plan folder (plan.json)")->required();
+  cmd->add_option("--runs", opt->runs, "run output of each chunk, in order (default: PLAN/run_NNN)");
+  cmd->add_option("--initial-poses", opt->initial_poses, "kitti_odometry: as given to the chunk runs");
+  cmd->add_option("--out", opt->out, "output folder (replaced atomically on success)")->required();
+  AddRunSwitches(cmd, &opt->switches);
+  cmd->callback([opt] {
+    const RunOptions options = OptionsFrom(opt->switches);
+    const ChunkPlan plan = ReadChunkPlan(opt->plan);
+    DatasetLoadOptions load;
+    load.format = plan.format;
+    load.initial_poses = opt->initial_poses;
+    load.image_list = opt->plan + "/all.images";
+    load.select_keyframes = false;
+    const Dataset dataset = LoadDataset(plan.dataset, load);
+    std::vector<std::string> runs = opt->runs;
+    if (runs.empty()) {
+      for (size_t k = 0; k < plan.chunks.size(); ++k) runs.push_back(ChunkRunDir(opt->plan, k));
+    }
+    const nlohmann::json inputs = {{"dataset", plan.dataset}, {"format", plan.format}, {"plan", opt->plan},
+                                   {"config", opt->switches.config}};
+    const RunResult r = MergeChunkRuns(dataset, options, opt->plan, runs, opt->out, inputs.dump());
+    PrintTable(r);
+    PrintWhere(opt->out);
     ReportDegraded(r);
   });
 }

@@ -1,5 +1,5 @@
 #pragma once
-// `lvba run`, `lvba demo` and `lvba default-config`.
+// `lvba run` (also chunked), `lvba demo`, `lvba chunk-plan`, `lvba merge-chunks`, `lvba default-config`.
 
 namespace CLI {
 class App;
@@ -9,6 +9,8 @@ namespace lvba {
 
 void AddRun(CLI::App* app);
 void AddDemo(CLI::App* app);
+void AddChunkPlan(CLI::App* app);
+void AddMergeChunks(CLI::App* app);
 void AddDefaultConfig(CLI::App* app);
 
 }  // namespace lvba

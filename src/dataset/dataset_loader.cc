@@ -1,6 +1,7 @@
 #include "dataset/dataset_loader.h"
 
 #include <filesystem>
+#include <map>
 
 #include "dataset/fastlivo2.h"
 #include "dataset/folder_format.h"
@@ -52,6 +53,32 @@ void ValidateImages(Dataset* dataset) {
   }
 }
 
+// Keeps the camera frames named in `path` (their order stays the dataset's).
+void KeepListedImages(const std::string& path, Dataset* dataset) {
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < dataset->camera_frames.size(); ++i) index[dataset->camera_frames[i].name] = i;
+  std::vector<bool> keep(dataset->camera_frames.size(), false);
+  TextLineReader reader(path);
+  std::string line;
+  while (reader.NextDataLine(&line)) {
+    const std::string name = Trim(line);
+    const auto it = index.find(name);
+    if (it == index.end()) reader.Fail("image " + name + " is not in the dataset " + dataset->root);
+    keep[it->second] = true;
+  }
+  std::vector<CameraFrame> kept;
+  std::vector<Rigid3d> kept_gt;
+  std::optional<GroundTruth>& gt = dataset->ground_truth;
+  for (size_t i = 0; i < keep.size(); ++i) {
+    if (!keep[i]) continue;
+    kept.push_back(dataset->camera_frames[i]);
+    if (gt && !gt->world_from_cam.empty()) kept_gt.push_back(gt->world_from_cam[i]);
+  }
+  if (kept.empty()) throw FormatError(path + ": lists no image");
+  dataset->camera_frames = std::move(kept);
+  if (gt && !gt->world_from_cam.empty()) gt->world_from_cam = std::move(kept_gt);
+}
+
 }  // namespace
 
 std::string DatasetLoadOptions::Check() const {
@@ -93,6 +120,7 @@ std::string DetectDatasetFormat(const std::string& dir) {
 }
 
 void SelectFrames(const DatasetLoadOptions& options, Dataset* dataset) {
+  if (!options.image_list.empty()) KeepListedImages(options.image_list, dataset);
   std::vector<CameraFrame>& cameras = dataset->camera_frames;
   const int n = static_cast<int>(cameras.size());
   const int first = options.first_frame;

@@ -2,6 +2,9 @@
 // One entry point for every input format, plus frame selection:
 //   --frames a:b   camera frames a (inclusive) to b (exclusive), Python-style; empty ends mean
 //                  "from the start" / "to the end".
+//   --images FILE  only the camera frames named in FILE (one image name per line, '#' comments),
+//                  before the range and keyframes: how a chunk of a long recording is selected
+//                  (lvba chunk-plan), so that every chunk job reads the original dataset.
 //   keyframes      a camera frame is kept when the camera moved >= keyframe_distance metres or
 //                  turned >= keyframe_rotation_deg since the last kept frame. The defaults suit
 //                  10 Hz rigs: a car at 36 km/h (1 m per frame) keeps every frame, a walking
@@ -24,6 +27,8 @@ struct DatasetLoadOptions {
   // Camera frame range [first_frame, last_frame); last_frame < 0 means to the end.
   int first_frame = 0;
   int last_frame = -1;
+  // A file of image names to keep (empty: all).
+  std::string image_list;
   bool select_keyframes = true;
   double keyframe_distance = 0.2;
   double keyframe_rotation_deg = 2.0;

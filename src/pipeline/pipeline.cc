@@ -1,9 +1,9 @@
 #include "pipeline/pipeline.h"
 
-#include <chrono>
 #include <cstdio>
 
 #include "pipeline/run_html_report.h"
+#include "pipeline/run_steps.h"
 #include "pipeline/run_report.h"
 #include "pipeline/visual_stage.h"
 #include "util/atomic_directory.h"
@@ -14,48 +14,6 @@
 #include "util/run_log.h"
 
 namespace lvba {
-
-namespace {
-
-class StageClock {
- public:
-  StageClock(std::string stage, RunResult* result, RunLog* log)
-      : stage_(std::move(stage)), result_(result), log_(log), start_(std::chrono::steady_clock::now()) {
-    log_->Info(stage_ + ": start");
-  }
-  ~StageClock() {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    result_->timings.push_back({stage_, s, PeakResidentMiB()});
-    char line[160];
-    std::snprintf(line, sizeof(line), "%s: done in %.1f s (peak memory %.0f MiB)", stage_.c_str(), s, PeakResidentMiB());
-    log_->Info(line);
-  }
-
- private:
-  std::string stage_;
-  RunResult* result_;
-  RunLog* log_;
-  std::chrono::steady_clock::time_point start_;
-};
-
-EvaluationResult EvaluatePoses(const Dataset& d, const std::vector<Rigid3d>& world_from_lidar,
-                               const std::vector<Rigid3d>& world_from_cam, const std::vector<double>& exposures,
-                               const EvaluationOptions& options, const std::string& label, RunLog* log) {
-  EvaluationInput input = InputFromDataset(d);
-  input.world_from_lidar = world_from_lidar;
-  input.world_from_cam = world_from_cam;
-  input.exposures = exposures;
-  EvaluationOptions o = options;
-  o.render.voxel_size = o.map.voxel_size;
-  EvaluationResult r = Evaluate(input, o);
-  char line[200];
-  std::snprintf(line, sizeof(line), "eval %s: PSNR %.3f dB, SSIM %.4f, coverage %.3f over %zu images", label.c_str(),
-                r.psnr, r.ssim, r.coverage, r.images.size());
-  log->Info(line);
-  return r;
-}
-
-}  // namespace
 
 RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::string& out_dir,
                       const std::string& inputs_json) {
@@ -86,13 +44,13 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
     return o;
   };
   if (options.evaluate) {
-    StageClock clock("evaluate input poses", &result, &log);
+    StageClock clock("evaluate input poses", &result.timings, &log);
     result.initial = EvaluatePoses(d, input_lidar, input_cam, ones, with_panels("initial"), "input", &log);
   }
 
   LidarStageResult lidar;
   {
-    StageClock clock(options.lidar.skip_ba ? "lidar stage (BA skipped)" : "lidar stage", &result, &log);
+    StageClock clock(options.lidar.skip_ba ? "lidar stage (BA skipped)" : "lidar stage", &result.timings, &log);
     lidar = RunLidarStage(d, options.lidar);
   }
   for (const std::string& w : lidar.warnings) log.Warn(w), result.warnings.push_back(w);
@@ -107,7 +65,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
   result.world_from_cam = lidar.world_from_cam;
   result.exposures = ones;
   if (options.evaluate && !options.lidar.skip_ba) {
-    StageClock clock("evaluate after LiDAR BA", &result, &log);
+    StageClock clock("evaluate after LiDAR BA", &result.timings, &log);
     result.after_lidar_ba =
         EvaluatePoses(d, lidar.world_from_lidar, lidar.world_from_cam, ones, options.evaluation, "after LiDAR BA", &log);
   }
@@ -115,7 +73,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
   std::optional<VisualStageResult> visual;
   if (!options.skip_visual_ba) {
     {
-      StageClock clock("visual stage", &result, &log);
+      StageClock clock("visual stage", &result.timings, &log);
       visual = RunVisualStage(d, lidar, options.visual);
     }
     for (const std::string& w : visual->ba.warnings) log.Warn(w), result.warnings.push_back(w);
@@ -135,7 +93,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
                   result.extrinsic_correction.translation.norm());
     log.Info(line);
     if (options.evaluate) {
-      StageClock clock("evaluate final poses", &result, &log);
+      StageClock clock("evaluate final poses", &result.timings, &log);
       result.final = EvaluatePoses(d, result.world_from_lidar, result.world_from_cam, result.exposures,
                                    with_panels("final"), "final", &log);
     }
@@ -146,7 +104,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
   }
 
   {
-    StageClock clock("write outputs", &result, &log);
+    StageClock clock("write outputs", &result.timings, &log);
     RunProducts products;
     products.dataset = &d;
     products.world_from_lidar = result.world_from_lidar;

@@ -13,14 +13,9 @@
 #include "evaluation/evaluator.h"
 #include "pipeline/run_options.h"
 #include "pipeline/run_outputs.h"
+#include "pipeline/run_steps.h"
 
 namespace lvba {
-
-struct StageTiming {
-  std::string stage;
-  double seconds = 0;
-  double peak_rss_mib = 0;  // of the process at the stage's end
-};
 
 struct RunResult {
   // The three evaluations (absent when evaluation is off, or the stage was skipped).

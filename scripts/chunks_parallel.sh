@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# A long recording on one machine with GNU parallel: plan the chunks, run each as its own
+# `lvba run --images` job (JOBS at a time, the cores shared out among them), merge. The same as
+# `lvba run --chunk N --overlap M --jobs JOBS`, with the jobs handed to parallel (which can also
+# spread them over machines with --sshlogin; the plan and dataset paths must then be shared).
+#
+# Usage: scripts/chunks_parallel.sh DATASET OUT CHUNK OVERLAP JOBS [lvba run options for every chunk]
+#   e.g. scripts/chunks_parallel.sh ../shared/data/kitti_raw/2011_09_26/2011_09_26_drive_0009_sync \
+#        /tmp/k 20 5 2 --config examples/kitti_raw/config.yaml
+# Writes OUT/plan/ (chunk lists, run_NNN/ and run_NNN.log per chunk) and OUT/merged/ (the outputs
+# of one run). Exit code: that of lvba merge-chunks (3 when a chunk was degraded), 1 when a chunk
+# failed.
+set -euo pipefail
+if [ $# -lt 5 ]; then
+  sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'
+  exit 2
+fi
+dataset=$1 out=$2 chunk=$3 overlap=$4 jobs=$5
+shift 5
+root=$(cd "$(dirname "$0")/.." && pwd)
+lvba=${LVBA_BIN:-$root/build/lvba}
+[ -x "$lvba" ] || bash "$root/scripts/setup.sh"
+command -v parallel >/dev/null || { echo "chunks_parallel: GNU parallel is missing (apt-get install parallel)"; exit 2; }
+cores=$(nproc 2>/dev/null || echo 2)
+threads=$(( cores / jobs > 0 ? cores / jobs : 1 ))
+config_args=()
+for ((i = 1; i <= $#; i++)); do
+  if [ "${!i}" = "--config" ]; then
+    next=$((i + 1))
+    config_args+=(--config "$(realpath "${!next}")")
+  fi
+done
+
+plan=$out/plan
+"$lvba" chunk-plan --dataset "$dataset" --chunk "$chunk" --overlap "$overlap" --out "$plan"
+format=$(jq -r .format "$plan/plan.json")
+abs_dataset=$(jq -r .dataset "$plan/plan.json")
+# {} is a chunk list, {/.} its name without .images: chunk_NNN -> run_NNN beside it.
+ls "$plan"/chunk_*.images | parallel --jobs "$jobs" --halt now,fail=1 \
+  "b={/.}; run=\"$plan/run_\${b#chunk_}\"; \"$lvba\" run --dataset \"$abs_dataset\" --format $format --images {} \
+     --no-keyframes --no-eval --quiet --threads $threads --out \"\$run\" $* > \"\$run.log\" 2>&1; rc=\$?; \
+     [ \$rc -eq 0 ] || [ \$rc -eq 3 ] || { tail -n 3 \"\$run.log\"; exit 1; }" \
+  || { echo "chunks_parallel: a chunk failed (logs in $plan/run_*.log)"; exit 1; }
+"$lvba" merge-chunks --plan "$plan" --out "$out/merged" --quiet "${config_args[@]}"

@@ -1,0 +1,179 @@
+#include "pipeline/chunk_merge.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "colmap_io/model_io.h"
+#include "geometry/timed_pose.h"
+#include "util/error.h"
+#include "util/nearest_in_time.h"
+
+namespace lvba {
+namespace {
+
+struct ChunkRun {
+  std::vector<Rigid3d> world_from_cam;  // per frame of the chunk, in plan order
+  std::vector<double> exposures;
+  std::vector<TimedPose> lidar;         // the chunk's LiDAR poses (input timestamps)
+  Reconstruction model;                 // image id = chunk frame + 1
+  std::map<image_t, size_t> frame_of_image;  // model image id -> camera frame of the dataset
+};
+
+ChunkRun ReadChunkRun(const std::string& dir, const Chunk& chunk) {
+  ChunkRun run;
+  run.model = ReadModel(dir + "/sparse/0");
+  for (size_t i = 0; i < chunk.images.size(); ++i) {
+    const Image* image = run.model.FindImageWithName(chunk.images[i]);
+    if (image == nullptr) throw FormatError(dir + "/sparse/0: has no image " + chunk.images[i] + " of its chunk");
+    run.world_from_cam.push_back(image->cam_from_world.Inverse());
+    run.exposures.push_back(image->exposure);
+    run.frame_of_image[image->image_id] = chunk.first + i;
+  }
+  run.lidar = ReadTumFile(dir + "/poses/lidar_poses.txt");
+  return run;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// The rigid transform A with A * chunk_i ~ merged_i over the overlap (poses world_from_cam).
+Rigid3d AverageAlignment(const std::vector<Rigid3d>& merged, const std::vector<Rigid3d>& chunk) {
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+  Eigen::Quaterniond first;
+  for (size_t i = 0; i < merged.size(); ++i) {
+    Eigen::Quaterniond q = merged[i].rotation * chunk[i].rotation.inverse();
+    if (i == 0) first = q;
+    if (q.dot(first) < 0) q.coeffs() *= -1;
+    sum += q.coeffs();
+  }
+  Rigid3d a;
+  a.rotation = Eigen::Quaterniond(sum.normalized());
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < merged.size(); ++i) t += merged[i].translation - a.rotation * chunk[i].translation;
+  a.translation = t / static_cast<double>(merged.size());
+  return a;
+}
+
+}  // namespace
+
+MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vector<std::string>& run_dirs) {
+  const size_t n = d.camera_frames.size();
+  if (plan.chunks.back().last != n) {
+    throw FormatError("chunk plan covers " + std::to_string(plan.chunks.back().last) + " camera frames but the dataset " +
+                      d.root + " has " + std::to_string(n) + " (load it with the plan's frame options)");
+  }
+  for (const Chunk& c : plan.chunks) {
+    for (size_t i = c.first; i < c.last; ++i) {
+      if (d.camera_frames[i].name != c.images[i - c.first]) {
+        throw FormatError("chunk plan: frame " + std::to_string(i) + " is " + c.images[i - c.first] + " but the dataset has " +
+                          d.camera_frames[i].name);
+      }
+    }
+  }
+  if (run_dirs.size() != plan.chunks.size()) throw OptionError("one run folder per chunk is needed");
+  const std::vector<size_t> owner = FrameOwners(plan);
+
+  MergedChunks merged;
+  merged.world_from_cam.resize(n);
+  merged.exposures.assign(n, 1.0);
+  std::vector<ChunkRun> runs;
+  for (size_t k = 0; k < plan.chunks.size(); ++k) {
+    const Chunk& c = plan.chunks[k];
+    runs.push_back(ReadChunkRun(run_dirs[k], c));
+    ChunkRun& run = runs.back();
+    ChunkMergeInfo info;
+    if (k > 0) {
+      // Overlap frames [c.first, previous.last), whose merged poses the previous chunk set.
+      const ChunkRun& prev = runs[k - 1];
+      const Chunk& pc = plan.chunks[k - 1];
+      const ChunkMergeInfo& prev_info = merged.chunks[k - 1];
+      std::vector<Rigid3d> target, mine;
+      std::vector<double> ratios;
+      for (size_t i = c.first; i < pc.last; ++i) {
+        target.push_back(prev_info.merged_from_chunk * prev.world_from_cam[i - pc.first]);
+        mine.push_back(run.world_from_cam[i - c.first]);
+        ratios.push_back(prev_info.exposure_scale * prev.exposures[i - pc.first] / run.exposures[i - c.first]);
+      }
+      info.merged_from_chunk = AverageAlignment(target, mine);
+      info.exposure_scale = Median(ratios);
+      std::vector<double> dt, dr;
+      for (size_t i = 0; i < target.size(); ++i) {
+        const Rigid3d aligned = info.merged_from_chunk * mine[i];
+        dt.push_back(TranslationDifference(aligned, target[i]));
+        dr.push_back(RotationDifferenceDeg(aligned.rotation, target[i].rotation));
+      }
+      info.overlap_translation_m = Median(dt);
+      info.overlap_rotation_deg = Median(dr);
+    }
+    for (size_t i = c.first; i < c.last; ++i) {
+      if (owner[i] != k) continue;
+      merged.world_from_cam[i] = info.merged_from_chunk * run.world_from_cam[i - c.first];
+      merged.exposures[i] = info.exposure_scale * run.exposures[i - c.first];
+    }
+    merged.chunks.push_back(info);
+  }
+
+  // LiDAR frames: from the owner of the nearest camera frame (else any chunk that has the frame).
+  auto camera_time = [](const CameraFrame& f) { return f.timestamp; };
+  for (const LidarFrame& lf : d.lidar_frames) {
+    const size_t nearest = NearestInTime(d.camera_frames, lf.timestamp, camera_time);
+    std::vector<size_t> order = {owner[nearest]};
+    for (size_t k = 0; k < runs.size(); ++k) {
+      if (k != owner[nearest]) order.push_back(k);
+    }
+    Rigid3d pose = lf.world_from_lidar;
+    for (size_t k : order) {
+      const auto& poses = runs[k].lidar;
+      const auto it = std::find_if(poses.begin(), poses.end(),
+                                   [&](const TimedPose& p) { return std::abs(p.timestamp - lf.timestamp) < 1e-6; });
+      if (it != poses.end()) {
+        pose = merged.chunks[k].merged_from_chunk * it->world_from_sensor;
+        break;
+      }
+    }
+    merged.world_from_lidar.push_back(pose);
+  }
+
+  // Scene points of the owned reference frames, re-observed with the merged poses.
+  Camera camera = d.rig.camera;
+  for (size_t i = 0; i < n; ++i) {
+    Image image;
+    image.image_id = static_cast<image_t>(i);
+    image.name = d.camera_frames[i].name;
+    image.camera_id = 1;
+    image.cam_from_world = merged.world_from_cam[i].Inverse();
+    image.exposure = merged.exposures[i];
+    merged.scene.AddImage(image);
+  }
+  camera.camera_id = 1;
+  merged.scene.AddCamera(camera);
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const Rigid3d& a = merged.chunks[k].merged_from_chunk;
+    for (const auto& [pid, point] : runs[k].model.Points3D()) {
+      if (point.track.empty()) continue;
+      const size_t ref = runs[k].frame_of_image.at(point.track.front().image_id);
+      if (owner[ref] != k) continue;
+      Point3D p = point;
+      p.xyz = a * point.xyz;
+      if (point.normal) p.normal = a.rotation * *point.normal;
+      p.track.clear();
+      for (const TrackElement& el : point.track) {
+        const image_t frame = static_cast<image_t>(runs[k].frame_of_image.at(el.image_id));
+        Image& image = merged.scene.GetImage(frame);
+        Point2D p2;
+        p2.xy = camera.ImgFromCam(image.cam_from_world * p.xyz);
+        p.track.push_back({frame, static_cast<point2D_t>(image.points2D.size())});
+        image.points2D.push_back(p2);
+      }
+      merged.scene.AddPoint3D(p);
+      ++merged.chunks[k].points3D;
+    }
+  }
+  return merged;
+}
+
+}  // namespace lvba

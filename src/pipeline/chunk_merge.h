@@ -1,0 +1,49 @@
+#pragma once
+// Merging the runs of a chunk plan (chunk_plan.h) into one result for the whole recording.
+//
+// Rules (README, "Long recordings"):
+//   - Gauge: chunk 0 stays in the input world frame (its LiDAR BA holds its first scan). Every
+//     later chunk is moved onto the merged result by one rigid transform, the average over the
+//     overlap frames of merged_world_from_cam * (chunk_world_from_cam)^-1 (rotations averaged as
+//     quaternions, then the translation that best matches the camera centres). Chunk k is tied to
+//     chunk k-1 only, so the merged trajectory is a chain, like the recording.
+//   - Ownership: a frame's pose (and exposure) comes from the chunk that owns it (FrameOwners: the
+//     first half of an overlap belongs to the earlier chunk). A LiDAR frame belongs to the owner of
+//     the camera frame nearest in time.
+//   - Exposures: each chunk fixes its own first frame at 1; chunk k is rescaled by the median over
+//     the overlap of merged_eps / chunk_eps, so the sequence has one scale with frame 0 at 1.
+//   - Scene points: those whose reference frame a chunk owns, moved by its transform; every
+//     observation is re-projected with the merged pose of its frame.
+// The disagreement that is left in the overlaps (after alignment) is reported per chunk.
+
+#include <string>
+#include <vector>
+
+#include "dataset/dataset.h"
+#include "geometry/rigid3.h"
+#include "pipeline/chunk_plan.h"
+#include "scene/reconstruction.h"
+
+namespace lvba {
+
+struct ChunkMergeInfo {
+  Rigid3d merged_from_chunk;        // the alignment applied
+  double exposure_scale = 1;        // applied to the chunk's exposures
+  double overlap_translation_m = 0;  // median camera-centre disagreement in the overlap, after alignment
+  double overlap_rotation_deg = 0;
+  size_t points3D = 0;               // scene points taken from this chunk
+};
+
+struct MergedChunks {
+  std::vector<Rigid3d> world_from_cam;    // per camera frame of the dataset
+  std::vector<Rigid3d> world_from_lidar;  // per LiDAR frame of the dataset
+  std::vector<double> exposures;
+  Reconstruction scene;                   // image id = camera frame index (as RunProducts::scene)
+  std::vector<ChunkMergeInfo> chunks;
+};
+
+// `dataset`: the whole recording as planned (its camera frames are the plan's, in order);
+// `run_dirs[k]`: the `lvba run` output of chunk k (sparse/0, poses/lidar_poses.txt).
+MergedChunks MergeChunks(const Dataset& dataset, const ChunkPlan& plan, const std::vector<std::string>& run_dirs);
+
+}  // namespace lvba

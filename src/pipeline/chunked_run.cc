@@ -1,0 +1,210 @@
+#include "pipeline/chunked_run.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/chunk_merge.h"
+#include "pipeline/run_html_report.h"
+#include "pipeline/run_report.h"
+#include "util/atomic_directory.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "util/peak_memory.h"
+#include "util/process_pool.h"
+#include "util/progress.h"
+#include "util/run_log.h"
+
+namespace lvba {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string LastLines(const std::string& path, size_t count) {
+  std::ifstream file(path);
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(file, line)) lines.push_back(line);
+  std::string text;
+  for (size_t i = lines.size() > count ? lines.size() - count : 0; i < lines.size(); ++i) text += "\n  " + lines[i];
+  return text;
+}
+
+// Counts and degraded reasons of the chunk runs, summed into the merged result.
+void AddChunkReport(const std::string& run_dir, size_t k, RunResult* result) {
+  std::ifstream file(run_dir + "/report.json");
+  if (!file) return;
+  const nlohmann::json j = nlohmann::json::parse(file, nullptr, false);
+  if (j.is_discarded()) return;
+  const nlohmann::json& c = j.value("counts", nlohmann::json::object());
+  result->plane_voxels += c.value("plane_voxels", size_t(0));
+  result->plane_points += c.value("plane_points", size_t(0));
+  // The fraction of the smallest chunk: the one closest to "unstructured".
+  const double fraction = c.value("plane_point_fraction", 0.0);
+  result->plane_point_fraction = k == 0 ? fraction : std::min(result->plane_point_fraction, fraction);
+  result->local_points += c.value("scene_points", size_t(0));
+  result->global_points += c.value("global_scene_points", size_t(0));
+  result->residual_blocks += c.value("residual_blocks", size_t(0));
+  result->lidar_lm_iterations += c.value("lidar_lm_iterations", 0);
+  result->visual_lm_iterations += c.value("visual_lm_iterations", 0);
+  for (const auto& reason : j.value("degraded", nlohmann::json::array())) {
+    result->degraded.push_back("chunk " + std::to_string(k) + ": " + reason.get<std::string>());
+  }
+  for (const auto& w : j.value("warnings", nlohmann::json::array())) {
+    result->warnings.push_back("chunk " + std::to_string(k) + ": " + w.get<std::string>());
+  }
+}
+
+// Merge, evaluate, write the outputs of the whole recording into `out` and commit it.
+void MergeAndWrite(const Dataset& d, const RunOptions& options, const ChunkPlan& plan,
+                   const std::vector<std::string>& run_dirs, AtomicDirectory* out, const std::string& out_dir,
+                   const std::string& inputs_json, RunLog* log, RunResult* result) {
+  MergedChunks merged;
+  {
+    StageClock clock("merge chunks", &result->timings, log);
+    merged = MergeChunks(d, plan, run_dirs);
+  }
+  for (size_t k = 0; k < merged.chunks.size(); ++k) {
+    char line[200];
+    std::snprintf(line, sizeof(line), "chunk %zu: overlap disagreement %.4f m / %.4f deg after alignment, exposure x%.4f",
+                  k, merged.chunks[k].overlap_translation_m, merged.chunks[k].overlap_rotation_deg,
+                  merged.chunks[k].exposure_scale);
+    log->Info(line);
+  }
+  result->world_from_cam = merged.world_from_cam;
+  result->world_from_lidar = merged.world_from_lidar;
+  result->exposures = merged.exposures;
+  if (options.evaluate) {
+    std::vector<Rigid3d> input_lidar, input_cam;
+    for (const LidarFrame& f : d.lidar_frames) input_lidar.push_back(f.world_from_lidar);
+    for (const CameraFrame& f : d.camera_frames) input_cam.push_back(f.world_from_cam);
+    {
+      StageClock clock("evaluate input poses", &result->timings, log);
+      result->initial = EvaluatePoses(d, input_lidar, input_cam, std::vector<double>(input_cam.size(), 1.0),
+                                      options.evaluation, "input", log);
+    }
+    StageClock clock("evaluate final poses", &result->timings, log);
+    result->final = EvaluatePoses(d, result->world_from_lidar, result->world_from_cam, result->exposures,
+                                  options.evaluation, "final", log);
+  }
+  {
+    StageClock clock("write outputs", &result->timings, log);
+    RunProducts products;
+    products.dataset = &d;
+    products.world_from_lidar = result->world_from_lidar;
+    products.world_from_cam = result->world_from_cam;
+    products.exposures = result->exposures;
+    products.scene = &merged.scene;
+    products.map = options.evaluation.map;
+    products.write_pcd = options.write_pcd;
+    result->counts = WriteRunOutputs(products, out->path(), out_dir);
+  }
+  result->peak_rss_mib = PeakResidentMiB();
+  nlohmann::json report = nlohmann::json::parse(RunReportJson(*result, options, inputs_json));
+  nlohmann::json chunks = nlohmann::json::array();
+  for (size_t k = 0; k < plan.chunks.size(); ++k) {
+    const ChunkMergeInfo& m = merged.chunks[k];
+    chunks.push_back({{"first_frame", plan.chunks[k].first},
+                      {"last_frame", plan.chunks[k].last},
+                      {"alignment_translation_m", m.merged_from_chunk.translation.norm()},
+                      {"alignment_rotation_deg",
+                       RotationDifferenceDeg(m.merged_from_chunk.rotation, Eigen::Quaterniond::Identity())},
+                      {"overlap_translation_m", m.overlap_translation_m},
+                      {"overlap_rotation_deg", m.overlap_rotation_deg},
+                      {"exposure_scale", m.exposure_scale},
+                      {"points3D", m.points3D}});
+  }
+  report["chunks"] = chunks;
+  {
+    AtomicFile file(out->path() + "/report.json", false);
+    file.stream() << report.dump(2) << "\n";
+    file.Commit();
+  }
+  WriteHtmlReport(out->path() + "/report.html", *result, d.root + " (" + d.format + ", " +
+                  std::to_string(plan.chunks.size()) + " chunks)", {});
+  log->WriteTo(out->path() + "/lvba.log");
+  out->Commit();
+}
+
+}  // namespace
+
+std::string ChunkedRunOptions::Check() const {
+  const std::string p = plan.Check();
+  if (!p.empty()) return p;
+  if (jobs < 1) return "--jobs must be at least 1";
+  if (threads_per_job < 1) return "threads per chunk job must be at least 1";
+  return "";
+}
+
+RunResult RunChunkedPipeline(const Dataset& d, const RunOptions& options, const ChunkedRunOptions& chunked,
+                             const std::string& out_dir, const std::string& inputs_json) {
+  for (const std::string& problem : {options.Check(), chunked.Check()}) {
+    if (!problem.empty()) throw OptionError(problem);
+  }
+  AtomicDirectory out(out_dir);
+  RunLog log(Progress::IsQuiet());
+  RunResult result;
+  const ChunkPlan plan = PlanChunks(d, chunked.plan);
+  const std::string chunks_dir = out.path() + "/chunks";
+  WriteChunkPlan(chunks_dir, plan);
+  log.Info("chunks: " + std::to_string(plan.chunks.size()) + " of up to " + std::to_string(chunked.plan.chunk_frames) +
+           " frames (overlap " + std::to_string(plan.overlap_frames) + ") over " +
+           std::to_string(d.camera_frames.size()) + " camera frames, " + std::to_string(chunked.jobs) + " at a time");
+  for (const std::string& w : d.warnings) log.Warn(w), result.warnings.push_back(w);
+
+  const std::string self = SelfExecutable();
+  std::vector<ChildCommand> commands;
+  std::vector<std::string> run_dirs;
+  for (size_t k = 0; k < plan.chunks.size(); ++k) {
+    run_dirs.push_back(ChunkRunDir(chunks_dir, k));
+    ChildCommand c;
+    c.argv = {self, "run", "--dataset", plan.dataset, "--format", plan.format, "--images", ChunkImagesPath(chunks_dir, k),
+              "--no-keyframes", "--no-eval", "--quiet", "--threads", std::to_string(chunked.threads_per_job),
+              "--out", run_dirs.back()};
+    c.argv.insert(c.argv.end(), chunked.child_args.begin(), chunked.child_args.end());
+    c.log_path = run_dirs.back() + ".log";
+    commands.push_back(std::move(c));
+  }
+  std::vector<int> codes;
+  {
+    StageClock clock("chunk jobs", &result.timings, &log);
+    Progress progress("chunks: runs", plan.chunks.size());
+    codes = RunProcesses(
+        commands, chunked.jobs, [](size_t, int, void* p) { static_cast<Progress*>(p)->Tick(); }, &progress);
+  }
+  for (size_t k = 0; k < codes.size(); ++k) {
+    if (codes[k] != 0 && codes[k] != kExitDegraded) {
+      throw Error("chunk " + std::to_string(k) + " (frames " + std::to_string(plan.chunks[k].first) + ".." +
+                  std::to_string(plan.chunks[k].last - 1) + ") failed with exit code " + std::to_string(codes[k]) +
+                  "; its log ends:" + LastLines(commands[k].log_path, 3));
+    }
+    AddChunkReport(run_dirs[k], k, &result);
+    // The chunk's project.ini names the temporary folder it was written in: open the merged one.
+    fs::remove(run_dirs[k] + "/project.ini");
+  }
+  MergeAndWrite(d, options, plan, run_dirs, &out, out_dir, inputs_json, &log, &result);
+  return result;
+}
+
+RunResult MergeChunkRuns(const Dataset& d, const RunOptions& options, const std::string& plan_dir,
+                         const std::vector<std::string>& run_dirs, const std::string& out_dir,
+                         const std::string& inputs_json) {
+  const std::string problem = options.Check();
+  if (!problem.empty()) throw OptionError(problem);
+  const ChunkPlan plan = ReadChunkPlan(plan_dir);
+  if (run_dirs.size() != plan.chunks.size()) {
+    throw OptionError(plan_dir + "/plan.json has " + std::to_string(plan.chunks.size()) + " chunks but " +
+                      std::to_string(run_dirs.size()) + " run folders were given");
+  }
+  AtomicDirectory out(out_dir);
+  RunLog log(Progress::IsQuiet());
+  RunResult result;
+  for (size_t k = 0; k < run_dirs.size(); ++k) AddChunkReport(run_dirs[k], k, &result);
+  MergeAndWrite(d, options, plan, run_dirs, &out, out_dir, inputs_json, &log, &result);
+  return result;
+}
+
+}  // namespace lvba

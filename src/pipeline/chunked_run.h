@@ -1,0 +1,39 @@
+#pragma once
+// `lvba run --chunk N --overlap M --jobs J`: a long recording as overlapping chunks (chunk_plan.h),
+// each an ordinary `lvba run` child process on the original dataset (`--images` list), at most J
+// at a time, then one merge (chunk_merge.h) into the usual outputs for the whole recording.
+// Memory is bounded by the chunk size: a child holds one chunk; the parent holds poses, the
+// merged scene points and, for the outputs and the evaluation, the voxel map.
+//
+// OUT/chunks/ keeps the plan, each chunk's complete run output (run_NNN/) and log (run_NNN.log).
+// The same steps run on other engines: `lvba chunk-plan`, one `lvba run --images` per chunk
+// (GNU parallel, a Slurm array: scripts/chunks_parallel.sh, scripts/slurm/), `lvba merge-chunks`.
+
+#include <string>
+#include <vector>
+
+#include "dataset/dataset.h"
+#include "pipeline/chunk_plan.h"
+#include "pipeline/pipeline.h"
+
+namespace lvba {
+
+struct ChunkedRunOptions {
+  ChunkPlanOptions plan;
+  int jobs = 1;  // chunk processes at a time
+  // Extra `lvba run` arguments for every chunk (config, ablation switches, --initial-poses ...).
+  std::vector<std::string> child_args;
+  int threads_per_job = 1;
+  std::string Check() const;
+};
+
+RunResult RunChunkedPipeline(const Dataset& dataset, const RunOptions& options, const ChunkedRunOptions& chunked,
+                             const std::string& out_dir, const std::string& inputs_json = "{}");
+
+// The merge step alone (`lvba merge-chunks`): `plan_dir` holds plan.json, `run_dirs[k]` chunk k's
+// run output. Writes the outputs of a run into `out_dir` (atomically).
+RunResult MergeChunkRuns(const Dataset& dataset, const RunOptions& options, const std::string& plan_dir,
+                         const std::vector<std::string>& run_dirs, const std::string& out_dir,
+                         const std::string& inputs_json = "{}");
+
+}  // namespace lvba

@@ -1,0 +1,199 @@
+// Long recordings as overlapping chunks (issue 8): the plan, the merge rules (alignment through
+// the overlap, ownership, exposure re-anchoring), `lvba run --chunk`, and the same jobs run by
+// GNU parallel (scripts/chunks_parallel.sh) and as Slurm array tasks (scripts/slurm/, run by hand
+// with SLURM_ARRAY_TASK_ID), which must all give the same result.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "colmap_io/model_io.h"
+#include "pipeline/chunk_plan.h"
+#include "support/run_command.h"
+#include "support/temp_dir.h"
+#include "util/error.h"
+
+namespace lvba {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kLvba = LVBA_BINARY;
+const std::string kSource = LVBA_SOURCE_DIR;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+Dataset FramesNamed(size_t n) {
+  Dataset d;
+  d.root = "/data/rec";
+  d.format = "folder";
+  for (size_t i = 0; i < n; ++i) {
+    CameraFrame f;
+    f.name = std::to_string(1000 + i) + ".png";
+    d.camera_frames.push_back(f);
+  }
+  return d;
+}
+
+TEST(ChunkPlan, ChunksOverlapCoverEveryFrameAndFoldAShortTail) {
+  ChunkPlanOptions o;
+  o.chunk_frames = 10, o.overlap_frames = 4;
+  const ChunkPlan plan = PlanChunks(FramesNamed(20), o);
+  ASSERT_EQ(plan.chunks.size(), 3u);
+  EXPECT_EQ(plan.chunks[0].first, 0u);
+  EXPECT_EQ(plan.chunks[0].last, 10u);
+  EXPECT_EQ(plan.chunks[1].first, 6u);
+  EXPECT_EQ(plan.chunks[1].last, 16u);
+  EXPECT_EQ(plan.chunks[2].first, 12u);
+  EXPECT_EQ(plan.chunks[2].last, 20u);
+  EXPECT_EQ(plan.chunks[1].images.front(), "1006.png");
+  // 23 frames: a fourth chunk [18, 23) would be mostly overlap; it joins the third.
+  const ChunkPlan folded = PlanChunks(FramesNamed(23), o);
+  ASSERT_EQ(folded.chunks.size(), 3u);
+  EXPECT_EQ(folded.chunks[2].first, 12u);
+  EXPECT_EQ(folded.chunks[2].last, 23u);
+  // 25 frames: [18, 25) has enough frames of its own.
+  EXPECT_EQ(PlanChunks(FramesNamed(25), o).chunks.size(), 4u);
+  // Owners: the first half of each overlap stays with the earlier chunk.
+  const std::vector<size_t> owner = FrameOwners(plan);
+  ASSERT_EQ(owner.size(), 20u);
+  EXPECT_EQ(owner[7], 0u);
+  EXPECT_EQ(owner[8], 1u);
+  EXPECT_EQ(owner[13], 1u);
+  EXPECT_EQ(owner[14], 2u);
+  // A recording shorter than a chunk is one chunk.
+  EXPECT_EQ(PlanChunks(FramesNamed(6), o).chunks.size(), 1u);
+  o.overlap_frames = 10;
+  EXPECT_THROW(PlanChunks(FramesNamed(20), o), OptionError);
+}
+
+TEST(ChunkPlan, WrittenPlanReadsBackAndBadPlansNameTheFile) {
+  testing::TempDir dir;
+  ChunkPlanOptions o;
+  o.chunk_frames = 8, o.overlap_frames = 3;
+  const ChunkPlan plan = PlanChunks(FramesNamed(17), o);
+  WriteChunkPlan(dir / "plan", plan);
+  const ChunkPlan back = ReadChunkPlan(dir / "plan");
+  ASSERT_EQ(back.chunks.size(), plan.chunks.size());
+  for (size_t k = 0; k < plan.chunks.size(); ++k) EXPECT_EQ(back.chunks[k].images, plan.chunks[k].images);
+  EXPECT_EQ(back.dataset, "/data/rec");
+  // all.images lists every frame once.
+  const std::string all = Slurp(dir / "plan/all.images");
+  EXPECT_EQ(std::count(all.begin(), all.end(), '\n'), 18);  // a comment and 17 names
+  EXPECT_NE(all.find("\n1016.png\n"), std::string::npos);
+  std::ofstream(ChunkImagesPath(dir / "plan", 1), std::ios::app) << "extra.png\n";
+  try {
+    ReadChunkPlan(dir / "plan");
+    ADD_FAILURE() << "a chunk list longer than the plan was accepted";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("chunk_001.images:"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ReadChunkPlan(dir / "nowhere"), IoError);
+}
+
+// One simulated 20-frame recording, run whole and in three chunks of 10 with 4 shared frames.
+class ChunkedRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir();
+    const auto sim = testing::RunCommand(kLvba + " simulate --out " + Sim() +
+                                         " --frames 20 --width 240 --height 180 --pose-noise 0.05,0.5 --seed 3");
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    chunked_ = new testing::CommandResult(testing::RunCommand(
+        kLvba + " run --dataset " + Sim() + " --no-keyframes --quiet --threads 2 --chunk 10 --overlap 4 --jobs 2 --out " +
+        (*dir_ / "chunked")));
+  }
+  static void TearDownTestSuite() {
+    delete chunked_;
+    delete dir_;
+  }
+  static std::string Sim() { return *dir_ / "sim"; }
+  static nlohmann::json Report(const std::string& run) { return nlohmann::json::parse(Slurp(*dir_ / run + "/report.json")); }
+  static testing::TempDir* dir_;
+  static testing::CommandResult* chunked_;
+};
+testing::TempDir* ChunkedRun::dir_ = nullptr;
+testing::CommandResult* ChunkedRun::chunked_ = nullptr;
+
+TEST_F(ChunkedRun, MergedResultIsRefinedWithOneExposureScale) {
+  ASSERT_EQ(chunked_->exit_code, 0) << chunked_->output;
+  const nlohmann::json r = Report("chunked");
+  EXPECT_EQ(r["status"], "ok");
+  ASSERT_EQ(r["chunks"].size(), 3u);
+  for (size_t k = 1; k < 3; ++k) {
+    // The chunks agree in their overlaps once aligned (a wrong alignment leaves centimetres).
+    EXPECT_LT(r["chunks"][k]["overlap_translation_m"].get<double>(), 0.01) << k;
+    EXPECT_LT(r["chunks"][k]["overlap_rotation_deg"].get<double>(), 0.1) << k;
+  }
+  // Each chunk fixes its first frame's exposure at 1; the simulated exposures vary by +-20 %, so
+  // the later chunks need rescaling, and after it the whole sequence matches the ground truth.
+  EXPECT_GT(std::abs(r["chunks"][2]["exposure_scale"].get<double>() - 1.0), 0.05);
+  const nlohmann::json& final = r["evaluations"]["final"];
+  EXPECT_LT(final["exposure_errors"]["median"].get<double>(), 0.02);
+  EXPECT_LT(final["pose_errors"]["translation_m"]["aligned"]["median"].get<double>(), 0.01);
+  EXPECT_GT(r["metrics"]["final"]["psnr"].get<double>(), r["metrics"]["initial"]["psnr"].get<double>() + 2.0);
+  // One model for the whole recording, with the scene points of every chunk.
+  const Reconstruction model = ReadModel(*dir_ / "chunked/sparse/0");
+  EXPECT_EQ(model.Images().size(), 20u);
+  size_t points = 0;
+  for (const auto& c : r["chunks"]) points += c["points3D"].get<size_t>();
+  EXPECT_EQ(model.Points3D().size(), points);
+  EXPECT_TRUE(model.Validate().empty()) << model.Validate();
+  if (testing::ColmapAvailable()) {
+    const auto a = testing::RunCommand("colmap model_analyzer --path " + (*dir_ / "chunked/sparse/0"));
+    ASSERT_EQ(a.exit_code, 0) << a.output;
+    EXPECT_EQ(testing::ColmapAnalyzerValue(a.output, "Registered images"), 20);
+    EXPECT_EQ(testing::ColmapAnalyzerValue(a.output, "Points"), static_cast<double>(points));
+  }
+}
+
+TEST_F(ChunkedRun, GnuParallelAndSlurmTasksGiveTheSameResult) {
+  ASSERT_EQ(chunked_->exit_code, 0) << chunked_->output;
+  const std::string expected = Slurp(*dir_ / "chunked/poses/camera_poses.txt");
+  const std::string env = "LVBA_BIN=" + kLvba + " ";
+  if (testing::RunCommand("command -v parallel").exit_code == 0) {
+    const auto p = testing::RunCommand(env + "bash " + kSource + "/scripts/chunks_parallel.sh " + Sim() + " " +
+                                       (*dir_ / "par") + " 10 4 2 --no-keyframes");
+    ASSERT_EQ(p.exit_code, 0) << p.output;
+    EXPECT_EQ(Slurp(*dir_ / "par/merged/poses/camera_poses.txt"), expected);
+    EXPECT_EQ(Slurp(*dir_ / "par/merged/exposures.txt"), Slurp(*dir_ / "chunked/exposures.txt"));
+  }
+  // The Slurm job scripts are plain bash: each array task by hand, then the merge job.
+  const std::string plan = *dir_ / "slurm/plan";
+  ASSERT_EQ(testing::RunCommand(kLvba + " chunk-plan --no-keyframes --dataset " + Sim() + " --chunk 10 --overlap 4 --out " + plan)
+                .exit_code,
+            0);
+  for (int task = 0; task < 3; ++task) {
+    const auto t = testing::RunCommand(env + "SLURM_ARRAY_TASK_ID=" + std::to_string(task) +
+                                       " SLURM_CPUS_PER_TASK=1 bash " + kSource + "/scripts/slurm/chunk_job.sbatch " + plan);
+    ASSERT_EQ(t.exit_code, 0) << t.output;
+  }
+  const auto m = testing::RunCommand(env + "SLURM_CPUS_PER_TASK=2 bash " + kSource + "/scripts/slurm/merge_job.sbatch " +
+                                     plan + " " + (*dir_ / "slurm/merged"));
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  EXPECT_EQ(Slurp(*dir_ / "slurm/merged/poses/camera_poses.txt"), expected);
+}
+
+TEST_F(ChunkedRun, AFailingChunkIsNamedAndNothingIsWritten) {
+  testing::TempDir dir;
+  fs::copy(Sim(), dir / "sim", fs::copy_options::recursive);
+  // Scan 18 lies only in the last chunk (frames 12..19): the parent does not read scans, the
+  // chunk job does and fails.
+  const std::string scan = dir / "sim/lidar/scans/000018.bin";
+  fs::resize_file(scan, fs::file_size(scan) - 3);
+  const auto r = testing::RunCommand(kLvba + " run --dataset " + dir / "sim" +
+                                     " --no-keyframes --quiet --no-eval --chunk 10 --overlap 4 --jobs 2 --out " + dir / "out");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("chunk 2 (frames 12..19) failed with exit code 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("000018.bin: KITTI .bin size"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+}  // namespace
+}  // namespace lvba
