@@ -116,6 +116,13 @@ TEST(PhotometricCost, TangentJacobiansMatchNumericDifferences) {
     const Eigen::MatrixXd via_ambient = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>>(j0.data(), n, 7) *
                                         Eigen::Map<Eigen::Matrix<double, 7, 6, Eigen::RowMajor>>(plus_jacobian);
     EXPECT_LT((via_ambient - d_ref).norm(), 1e-9 * (1 + d_ref.norm()));
+    manifold.PlusJacobian(tgt, plus_jacobian);
+    const Eigen::MatrixXd via_ambient_t = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>>(j1.data(), n, 7) *
+                                          Eigen::Map<Eigen::Matrix<double, 7, 6, Eigen::RowMajor>>(plus_jacobian);
+    EXPECT_LT((via_ambient_t - d_tgt).norm(), 1e-9 * (1 + d_tgt.norm()));
+    EXPECT_LT((Eigen::Map<Eigen::VectorXd>(j2.data(), n) - d_er).norm(), 1e-12 * (1 + d_er.norm()));
+    EXPECT_LT((Eigen::Map<Eigen::VectorXd>(j3.data(), n) - d_et).norm(), 1e-12 * (1 + d_et.norm()));
+    EXPECT_LT((r - r0).norm(), 1e-12 * (1 + r0.norm()));
   }
 }
 

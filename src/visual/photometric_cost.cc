@@ -16,24 +16,30 @@ Rigid3d BlockToPose(const double* b) {
   return Rigid3d(Eigen::Quaterniond(b[3], b[0], b[1], b[2]), Eigen::Vector3d(b[4], b[5], b[6]));
 }
 
-bool WarpToTarget(const ReferencePatch& patch, size_t i, const Rigid3d& ref_from_world, const Rigid3d& target_from_world,
-                  const Camera& camera, int level, Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 6>* d_ref,
-                  Eigen::Matrix<double, 2, 6>* d_target) {
-  const Eigen::Matrix3d r_ref = ref_from_world.rotation.toRotationMatrix();
-  const Eigen::Vector3d& x = patch.rays[i];
-  const Eigen::Vector3d centre = -(r_ref.transpose() * ref_from_world.translation);
-  const Eigen::Vector3d d = r_ref.transpose() * x;
-  const double nd = patch.normal.dot(d);
+PatchWarp::PatchWarp(const ReferencePatch& patch, const Rigid3d& ref_from_world, const Rigid3d& target_from_world,
+                     const Camera& camera, int level)
+    : patch_(patch),
+      camera_(camera),
+      target_from_world_(target_from_world),
+      r_ref_t_(ref_from_world.rotation.toRotationMatrix().transpose()),
+      r_target_(target_from_world.rotation.toRotationMatrix()),
+      centre_(-(r_ref_t_ * ref_from_world.translation)),
+      scale_(1.0 / std::pow(2.0, level)) {}
+
+bool PatchWarp::Warp(size_t i, Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 6>* d_ref,
+                     Eigen::Matrix<double, 2, 6>* d_target) const {
+  const Eigen::Vector3d& x = patch_.rays[i];
+  const Eigen::Vector3d d = r_ref_t_ * x;
+  const double nd = patch_.normal.dot(d);
   if (std::abs(nd) < 1e-9) return false;
-  const double s = patch.normal.dot(patch.point - centre) / nd;
+  const double s = patch_.normal.dot(patch_.point - centre_) / nd;
   if (!(s > 0)) return false;
-  const Eigen::Vector3d world = centre + s * d;
-  const Eigen::Vector3d in_target = target_from_world * world;
+  const Eigen::Vector3d world = centre_ + s * d;
+  const Eigen::Vector3d in_target = target_from_world_ * world;
   if (in_target.z() < 1e-3) return false;
   Eigen::Matrix<double, 2, 3> d_proj;
-  const double scale = 1.0 / std::pow(2.0, level);
-  *pixel = camera.ImgFromCam(in_target, &d_proj) * scale;
-  d_proj *= scale;
+  *pixel = camera_.ImgFromCam(in_target, &d_proj) * scale_;
+  d_proj *= scale_;
   if (d_target != nullptr) {
     // Target: X_t <- Exp(phi) X_t + rho.
     d_target->leftCols<3>() = -d_proj * SkewSymmetric(in_target);
@@ -43,13 +49,18 @@ bool WarpToTarget(const ReferencePatch& patch, size_t i, const Rigid3d& ref_from
     // Reference: the ray (centre c, direction d) moves; the hit X = c + s d on the fixed plane has
     // dX/dc = M and dX/dd = s M with M = I - d n^T / (n^T d). Under the left perturbation of
     // ref_from_world, dc = -R^T rho and dd = R^T [x]x phi.
-    const Eigen::Matrix3d m = Eigen::Matrix3d::Identity() - d * patch.normal.transpose() / nd;
-    const Eigen::Matrix3d r_t = target_from_world.rotation.toRotationMatrix();
-    const Eigen::Matrix<double, 2, 3> d_world = d_proj * r_t;
-    d_ref->leftCols<3>() = d_world * (s * m * r_ref.transpose() * SkewSymmetric(x));
-    d_ref->rightCols<3>() = d_world * (-m * r_ref.transpose());
+    const Eigen::Matrix3d m = Eigen::Matrix3d::Identity() - d * patch_.normal.transpose() / nd;
+    const Eigen::Matrix<double, 2, 3> d_world_m = d_proj * r_target_ * m;
+    d_ref->leftCols<3>() = s * d_world_m * r_ref_t_ * SkewSymmetric(x);
+    d_ref->rightCols<3>() = -d_world_m * r_ref_t_;
   }
   return true;
+}
+
+bool WarpToTarget(const ReferencePatch& patch, size_t i, const Rigid3d& ref_from_world, const Rigid3d& target_from_world,
+                  const Camera& camera, int level, Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 6>* d_ref,
+                  Eigen::Matrix<double, 2, 6>* d_target) {
+  return PatchWarp(patch, ref_from_world, target_from_world, camera, level).Warp(i, pixel, d_ref, d_target);
 }
 
 Eigen::Matrix3d PlaneHomography(const Eigen::Matrix3d& k, const Rigid3d& ref_from_world, const Rigid3d& target_from_world,
@@ -69,9 +80,13 @@ PhotometricCost::PhotometricCost(const ReferencePatch* patch, const FloatImage* 
   *mutable_parameter_block_sizes() = {7, 7, 1, 1};
 }
 
-bool PhotometricCost::EvaluateTangent(double const* const* parameters, double* residuals, Eigen::MatrixXd* d_ref_pose,
-                                      Eigen::MatrixXd* d_target_pose, Eigen::VectorXd* d_eps_ref,
-                                      Eigen::VectorXd* d_eps_target) const {
+// One pass over the patch: residuals, and for each residual row its tangent Jacobian rows (1 x 6
+// per pose) and exposure derivatives, handed to `row_sink(row, d_ref, d_target, d_eps_ref,
+// d_eps_target)`. Everything per evaluation is on the stack: this runs once per residual block and
+// LM iteration, the hot loop of the visual BA.
+template <typename RowSink>
+void PhotometricCost::EvaluateRows(double const* const* parameters, double* residuals, bool jacobians,
+                                   RowSink&& row_sink) const {
   const Rigid3d ref = BlockToPose(parameters[0]), target = BlockToPose(parameters[1]);
   const double eps_r = parameters[2][0], eps_t = parameters[3][0];
   const double a = 1.0 / (eps_r * eps_r) + 1.0 / (eps_t * eps_t);
@@ -79,51 +94,69 @@ bool PhotometricCost::EvaluateTangent(double const* const* parameters, double* r
   // dw/d eps = a^(-3/2) eps^-3 (zero when unweighted).
   const double dw_r = weighted_ ? inv_sigma_ * std::pow(a, -1.5) / (eps_r * eps_r * eps_r) : 0.0;
   const double dw_t = weighted_ ? inv_sigma_ * std::pow(a, -1.5) / (eps_t * eps_t * eps_t) : 0.0;
-  const bool jac = d_ref_pose != nullptr;
-  const int n = num_residuals();
-  if (jac) {
-    d_ref_pose->setZero(n, 6);
-    d_target_pose->setZero(n, 6);
-    d_eps_ref->setZero(n);
-    d_eps_target->setZero(n);
-  }
+  const PatchWarp warp(*patch_, ref, target, *camera_, level_);
+  const Eigen::Matrix<double, 1, 6> zero = Eigen::Matrix<double, 1, 6>::Zero();
   for (size_t i = 0; i < patch_->rays.size(); ++i) {
     Eigen::Vector2d u;
     Eigen::Matrix<double, 2, 6> j_ref, j_target;
     Eigen::Vector3d value, gx, gy;
-    const bool ok = WarpToTarget(*patch_, i, ref, target, *camera_, level_, &u, jac ? &j_ref : nullptr,
-                                 jac ? &j_target : nullptr) &&
+    const bool ok = warp.Warp(i, &u, jacobians ? &j_ref : nullptr, jacobians ? &j_target : nullptr) &&
                     target_->Sample(u.x(), u.y(), &value, &gx, &gy);
     for (int c = 0; c < 3; ++c) {
       const int row = static_cast<int>(3 * i + c);
       if (!ok) {
         residuals[row] = 0;
+        if (jacobians) row_sink(row, zero, zero, 0.0, 0.0);
         continue;
       }
       const double e = value[c] / eps_t - patch_->colors[i][c] / eps_r;
       residuals[row] = w * e;
-      if (!jac) continue;
-      const Eigen::RowVector2d grad(gx[c], gy[c]);
-      d_ref_pose->row(row) = (w / eps_t) * grad * j_ref;
-      d_target_pose->row(row) = (w / eps_t) * grad * j_target;
-      (*d_eps_ref)[row] = dw_r * e + w * patch_->colors[i][c] / (eps_r * eps_r);
-      (*d_eps_target)[row] = dw_t * e - w * value[c] / (eps_t * eps_t);
+      if (!jacobians) continue;
+      const Eigen::RowVector2d grad = (w / eps_t) * Eigen::RowVector2d(gx[c], gy[c]);
+      row_sink(row, grad * j_ref, grad * j_target, dw_r * e + w * patch_->colors[i][c] / (eps_r * eps_r),
+               dw_t * e - w * value[c] / (eps_t * eps_t));
     }
   }
+}
+
+bool PhotometricCost::EvaluateTangent(double const* const* parameters, double* residuals, Eigen::MatrixXd* d_ref_pose,
+                                      Eigen::MatrixXd* d_target_pose, Eigen::VectorXd* d_eps_ref,
+                                      Eigen::VectorXd* d_eps_target) const {
+  const bool jac = d_ref_pose != nullptr;
+  if (jac) {
+    const int n = num_residuals();
+    d_ref_pose->resize(n, 6), d_target_pose->resize(n, 6), d_eps_ref->resize(n), d_eps_target->resize(n);
+  }
+  EvaluateRows(parameters, residuals, jac,
+               [&](int row, const Eigen::Matrix<double, 1, 6>& jr, const Eigen::Matrix<double, 1, 6>& jt, double er, double et) {
+                 d_ref_pose->row(row) = jr;
+                 d_target_pose->row(row) = jt;
+                 (*d_eps_ref)[row] = er;
+                 (*d_eps_target)[row] = et;
+               });
   return true;
 }
 
 bool PhotometricCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  if (jacobians == nullptr) return EvaluateTangent(parameters, residuals, nullptr, nullptr, nullptr, nullptr);
-  Eigen::MatrixXd d_ref, d_target;
-  Eigen::VectorXd d_er, d_et;
-  EvaluateTangent(parameters, residuals, &d_ref, &d_target, &d_er, &d_et);
-  const int n = num_residuals();
-  using RowMajor7 = Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>;
-  if (jacobians[0] != nullptr) Eigen::Map<RowMajor7>(jacobians[0], n, 7) = d_ref * TangentToAmbient(parameters[0]);
-  if (jacobians[1] != nullptr) Eigen::Map<RowMajor7>(jacobians[1], n, 7) = d_target * TangentToAmbient(parameters[1]);
-  if (jacobians[2] != nullptr) Eigen::Map<Eigen::VectorXd>(jacobians[2], n) = d_er;
-  if (jacobians[3] != nullptr) Eigen::Map<Eigen::VectorXd>(jacobians[3], n) = d_et;
+  for (int k : {2, 3}) {
+    if (!(parameters[k][0] >= kMinExposure && parameters[k][0] <= kMaxExposure)) return false;
+  }
+  if (jacobians == nullptr) {
+    EvaluateRows(parameters, residuals, false, [](int, const auto&, const auto&, double, double) {});
+    return true;
+  }
+  // Ceres wants ambient (7-column, row-major) pose Jacobians: tangent row x (6 x 7) per row,
+  // written straight into its buffers.
+  using Row7 = Eigen::Map<Eigen::Matrix<double, 1, 7>>;
+  const Eigen::Matrix<double, 6, 7> to_ambient_ref = TangentToAmbient(parameters[0]);
+  const Eigen::Matrix<double, 6, 7> to_ambient_target = TangentToAmbient(parameters[1]);
+  EvaluateRows(parameters, residuals, true,
+               [&](int row, const Eigen::Matrix<double, 1, 6>& jr, const Eigen::Matrix<double, 1, 6>& jt, double er, double et) {
+                 if (jacobians[0] != nullptr) Row7(jacobians[0] + 7 * row) = jr * to_ambient_ref;
+                 if (jacobians[1] != nullptr) Row7(jacobians[1] + 7 * row) = jt * to_ambient_target;
+                 if (jacobians[2] != nullptr) jacobians[2][row] = er;
+                 if (jacobians[3] != nullptr) jacobians[3][row] = et;
+               });
   return true;
 }
 

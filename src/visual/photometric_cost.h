@@ -34,8 +34,26 @@ struct ReferencePatch {
   Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();  // plane, world
 };
 
-// Reference pixel ray -> target pixel at pyramid `level` through the plane. Optional tangent
-// Jacobians (2 x 6) with respect to the left perturbations of the two cam_from_world poses.
+// Reference pixel ray -> target pixel at pyramid `level` through the plane, for one pose pair: the
+// rotations and the reference centre are computed once, not per pixel. Optional tangent Jacobians
+// (2 x 6) with respect to the left perturbations of the two cam_from_world poses.
+class PatchWarp {
+ public:
+  PatchWarp(const ReferencePatch& patch, const Rigid3d& ref_from_world, const Rigid3d& target_from_world,
+            const Camera& camera, int level);
+  bool Warp(size_t i, Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 6>* d_ref = nullptr,
+            Eigen::Matrix<double, 2, 6>* d_target = nullptr) const;
+
+ private:
+  const ReferencePatch& patch_;
+  const Camera& camera_;
+  Rigid3d target_from_world_;
+  Eigen::Matrix3d r_ref_t_, r_target_;
+  Eigen::Vector3d centre_;
+  double scale_;
+};
+
+// One pixel of PatchWarp (for tests and one-off use).
 bool WarpToTarget(const ReferencePatch& patch, size_t i, const Rigid3d& ref_from_world, const Rigid3d& target_from_world,
                   const Camera& camera, int level, Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 6>* d_ref = nullptr,
                   Eigen::Matrix<double, 2, 6>* d_target = nullptr);
@@ -48,6 +66,9 @@ Eigen::Matrix3d PlaneHomography(const Eigen::Matrix3d& k, const Rigid3d& ref_fro
 // Residuals: 3 per patch pixel. A pixel that leaves the target image gives zero residuals.
 class PhotometricCost : public ceres::CostFunction {
  public:
+  // Evaluate() fails outside this exposure range, so that Ceres rejects a step that leaves it (an
+  // exposure near 0 would make 1/eps explode).
+  static constexpr double kMinExposure = 0.05, kMaxExposure = 20.0;
   // Residuals are divided by `sigma` (image noise, 8-bit levels); weighted=false drops the exposure
   // covariance weight w (for the test that shows why it is needed).
   PhotometricCost(const ReferencePatch* patch, const FloatImage* target, const Camera* camera, int level,
@@ -58,6 +79,9 @@ class PhotometricCost : public ceres::CostFunction {
                        Eigen::MatrixXd* d_target_pose, Eigen::VectorXd* d_eps_ref, Eigen::VectorXd* d_eps_target) const;
 
  private:
+  template <typename RowSink>
+  void EvaluateRows(double const* const* parameters, double* residuals, bool jacobians, RowSink&& row_sink) const;
+
   const ReferencePatch* patch_;
   const FloatImage* target_;
   const Camera* camera_;

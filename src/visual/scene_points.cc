@@ -73,21 +73,23 @@ bool MakeReferencePatch(const ScenePoint& sp, const Rigid3d& ref_from_world, con
 double PatchNcc(const ReferencePatch& patch, const Rigid3d& ref_from_world, const Rigid3d& target_from_world,
                 const VisualFrames& frames, uint32_t target, int level) {
   const FloatImage& image = frames.pyramids[target].Level(level);
-  std::vector<double> a, b;
+  const PatchWarp warp(patch, ref_from_world, target_from_world, *frames.camera, level);
+  // Sums in one pass (no buffers: this runs for every candidate target of every scene point), of
+  // values shifted by the first pixel's so that flat patches do not lose their variance to
+  // cancellation.
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, shift_a = 0, shift_b = 0;
   for (size_t i = 0; i < patch.rays.size(); ++i) {
     Eigen::Vector2d u;
     Eigen::Vector3d value;
-    if (!WarpToTarget(patch, i, ref_from_world, target_from_world, *frames.camera, level, &u) ||
-        !image.Sample(u.x(), u.y(), &value)) {
-      return -1;
+    if (!warp.Warp(i, &u) || !image.Sample(u.x(), u.y(), &value)) return -1;
+    if (i == 0) shift_a = patch.colors[0][0], shift_b = value[0];
+    for (int c = 0; c < 3; ++c) {
+      const double x = patch.colors[i][c] - shift_a, y = value[c] - shift_b;
+      sa += x, sb += y, saa += x * x, sbb += y * y, sab += x * y;
     }
-    for (int c = 0; c < 3; ++c) a.push_back(patch.colors[i][c]), b.push_back(value[c]);
   }
-  double ma = 0, mb = 0;
-  for (size_t k = 0; k < a.size(); ++k) ma += a[k], mb += b[k];
-  ma /= a.size(), mb /= b.size();
-  double sab = 0, saa = 0, sbb = 0;
-  for (size_t k = 0; k < a.size(); ++k) sab += (a[k] - ma) * (b[k] - mb), saa += (a[k] - ma) * (a[k] - ma), sbb += (b[k] - mb) * (b[k] - mb);
+  const double m = 3.0 * static_cast<double>(patch.rays.size());
+  saa -= sa * sa / m, sbb -= sb * sb / m, sab -= sa * sb / m;
   if (saa < 1e-9 || sbb < 1e-9) return -1;
   return sab / std::sqrt(saa * sbb);
 }
@@ -109,14 +111,19 @@ std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const st
   for (int i = 0; i < n; ++i) {
     const FloatImage& image = frames.pyramids[i].Level(level);
     const int w = image.width, h = image.height;
-    std::vector<uint32_t> candidates;
+    // The plane points of the scans in the window, each once, in id order. A mark per point rather
+    // than sort + unique: a point is seen by many scans, and sorting the repeats was 9 % of the run.
+    std::vector<uint8_t> in_window(frames.plane_points->size(), 0);
     const int nl = static_cast<int>(frames.nearest_lidar[i]);
     for (int s = nl - o.lidar_window; s <= nl + o.lidar_window; ++s) {
       auto it = by_scan.find(static_cast<uint32_t>(s));
-      if (s >= 0 && it != by_scan.end()) candidates.insert(candidates.end(), it->second.begin(), it->second.end());
+      if (s < 0 || it == by_scan.end()) continue;
+      for (uint32_t id : it->second) in_window[id] = 1;
     }
-    std::sort(candidates.begin(), candidates.end());
-    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    std::vector<uint32_t> candidates;
+    for (size_t id = 0; id < in_window.size(); ++id) {
+      if (in_window[id]) candidates.push_back(static_cast<uint32_t>(id));
+    }
     const Eigen::Vector3d centre = cam_from_world[i].OriginInSource();
     struct Projected {
       uint32_t id;

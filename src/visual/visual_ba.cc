@@ -82,12 +82,11 @@ AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int 
         MakeCorrectedPosePriorCost(priors[id], options_.prior_rotation_deg * M_PI / 180, options_.prior_translation_m),
         nullptr, poses[id].data(), correction.data());
     if (config_.constant_poses.count(id)) problem.SetParameterBlockConstant(poses[id].data());
-    if (config_.constant_exposures.count(id)) {
-      problem.SetParameterBlockConstant(&exposures[id]);
-    } else {
-      problem.SetParameterLowerBound(&exposures[id], 0, 0.05);
-      problem.SetParameterUpperBound(&exposures[id], 0, 20.0);
-    }
+    // Exposures stay in PhotometricCost's valid range by the cost refusing to evaluate outside it
+    // (a rejected LM step), not by Ceres bounds: with bounds Ceres adds a projected line search
+    // with gradient evaluations to every iteration, a third of the visual BA's work (profile in
+    // BENCHMARKS.md).
+    if (config_.constant_exposures.count(id)) problem.SetParameterBlockConstant(&exposures[id]);
   }
   if (problem.HasParameterBlock(correction.data())) {
     problem.SetManifold(correction.data(), &manifold);
