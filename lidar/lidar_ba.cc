@@ -58,9 +58,17 @@ void Assemble(const std::vector<PlaneVoxel>& voxels, const std::vector<Rigid3d>&
 
 // True when scan j's constraints leave a (near) null direction: the translation or the rotation
 // 3x3 block of its Hessian, each in consistent units, has eigenvalues min/max below `ratio`.
-bool IsDegenerate(const Eigen::MatrixXd& h, size_t j, double ratio) {
+// Scan j's Hessian block is for perturbations about the world origin (Perturb), whose rotation
+// part mixes in translation with a lever arm of the scan's distance from the origin: 150 m down a
+// street (or UTM coordinates) made every scan look rotation-degenerate. The test therefore uses the
+// block re-expressed for rotations about the scan's own position c: with rho = rho_c + [c]x phi,
+// T = [[I, 0], [[c]x, I]] and H_c = T^T H T.
+bool IsDegenerate(const Eigen::MatrixXd& h, size_t j, const Eigen::Vector3d& c, double ratio) {
+  Eigen::Matrix<double, 6, 6> t = Eigen::Matrix<double, 6, 6>::Identity();
+  t.block<3, 3>(3, 0) = SkewSymmetric(c);
+  const Eigen::Matrix<double, 6, 6> local = t.transpose() * h.block<6, 6>(6 * j, 6 * j) * t;
   for (int part = 0; part < 2; ++part) {
-    const Eigen::Matrix3d block = h.block<3, 3>(6 * j + 3 * part, 6 * j + 3 * part);
+    const Eigen::Matrix3d block = local.block<3, 3>(3 * part, 3 * part);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(block, Eigen::EigenvaluesOnly);
     if (!(eig.eigenvalues()[2] > 0) || eig.eigenvalues()[0] < ratio * eig.eigenvalues()[2]) return true;
   }
@@ -170,7 +178,7 @@ LidarBAResult RunLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scans,
         // Scans the planes leave unconstrained in some direction keep their input pose.
         bool changed = false;
         for (size_t a = 0; a < index.size(); ++a) {
-          if (!IsDegenerate(h_all, index[a], options.degeneracy_ratio)) continue;
+          if (!IsDegenerate(h_all, index[a], poses[index[a]].translation, options.degeneracy_ratio)) continue;
           free[index[a]] = false;
           poses[index[a]] = initial[index[a]];
           result.fixed_scans.push_back(index[a]);

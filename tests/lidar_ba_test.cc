@@ -123,8 +123,22 @@ TEST(LidarBA, RecoversPerturbedSimulatedPoses) {
   std::vector<Rigid3d> initial = gt;
   for (size_t j = 1; j < initial.size(); ++j) initial[j] = initial[j] * RandomPose(&rng, 0.05 / std::sqrt(3.0), 0.5);
   const auto scans = LoadScans(d, 40);
+  // The same scans 500 m from the world origin (a long drive): the result must not depend on where
+  // the origin is (the degeneracy test once looked at rotations about the origin and held every
+  // scan that far out).
+  std::vector<Rigid3d> far = initial;
+  for (Rigid3d& p : far) p.translation += Eigen::Vector3d(500, -300, 20);
+  const LidarBAResult r_far = RunLidarBA(scans, far, LidarBAOptions());
+  ASSERT_TRUE(r_far.optimised);
+  EXPECT_TRUE(r_far.fixed_scans.empty()) << r_far.fixed_scans.size() << " scans held";
   const LidarBAResult r = RunLidarBA(scans, initial, LidarBAOptions());
   ASSERT_TRUE(r.optimised) << (r.warnings.empty() ? "" : r.warnings[0]);
+  EXPECT_TRUE(r.fixed_scans.empty());
+  for (size_t j = 1; j < gt.size(); ++j) {
+    const Rigid3d near_rel = r.world_from_scan[0].Inverse() * r.world_from_scan[j];
+    const Rigid3d far_rel = r_far.world_from_scan[0].Inverse() * r_far.world_from_scan[j];
+    EXPECT_LT(TranslationDifference(near_rel, far_rel), 2e-3) << j;
+  }
   EXPECT_LT(r.final_cost, r.initial_cost);
   std::vector<double> t_err, r_err;
   for (size_t j = 1; j < gt.size(); ++j) {

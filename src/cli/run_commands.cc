@@ -135,6 +135,12 @@ void ReportDegraded(const RunResult& r) {
   SetExitCode(kExitDegraded);
 }
 
+void PrintRunSummary(const RunResult& r, const std::string& out) {
+  PrintTable(r);
+  PrintWhere(out);
+  ReportDegraded(r);
+}
+
 }  // namespace
 
 void AddRun(CLI::App* app) {
@@ -179,9 +185,7 @@ void AddRun(CLI::App* app) {
     } else {
       r = RunPipeline(dataset, options, opt->out, inputs.dump());
     }
-    PrintTable(r);
-    PrintWhere(opt->out);
-    ReportDegraded(r);
+    PrintRunSummary(r, opt->out);
   });
 }
 
@@ -222,9 +226,7 @@ void AddDemo(CLI::App* app) {
     const RunResult r = RunPipeline(dataset, options, opt->out + "/run", inputs.dump());
     std::printf("demo: %zu simulated frames (%dx%d), ground truth in %s/gt\n", dataset.camera_frames.size(),
                 opt->sim.width, opt->sim.height, dataset_dir.c_str());
-    PrintTable(r);
-    PrintWhere(opt->out + "/run");
-    ReportDegraded(r);
+    PrintRunSummary(r, opt->out + "/run");
   });
 }
 
@@ -286,9 +288,7 @@ void AddMergeChunks(CLI::App* app) {
     const nlohmann::json inputs = {{"dataset", plan.dataset}, {"format", plan.format}, {"plan", opt->plan},
                                    {"config", opt->switches.config}};
     const RunResult r = MergeChunkRuns(dataset, options, opt->plan, runs, opt->out, inputs.dump());
-    PrintTable(r);
-    PrintWhere(opt->out);
-    ReportDegraded(r);
+    PrintRunSummary(r, opt->out);
   });
 }
 
