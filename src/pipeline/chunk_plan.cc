@@ -34,7 +34,7 @@ ChunkPlan PlanChunks(const Dataset& dataset, const ChunkPlanOptions& options) {
   for (size_t first = 0; first < n; first += step) {
     const size_t last = std::min(first + size, n);
     if (!plan.chunks.empty() && last - first < min_last) {
-      plan.chunks.back().last = last;  // a stub of mostly overlap joins the chunk before
+      plan.chunks.back().last = last;  // a short tail, mostly overlap, joins the chunk before
     } else {
       plan.chunks.push_back({first, last, {}});
     }
