@@ -35,7 +35,7 @@ add_library(lvba_dataset
   dataset/kitti_odometry.cc
   dataset/kitti_raw.cc
 )
-target_link_libraries(lvba_dataset PUBLIC lvba_core PRIVATE lvba_lidar lvba_image yaml-cpp)
+target_link_libraries(lvba_dataset PUBLIC lvba_core lvba_lidar PRIVATE lvba_image yaml-cpp)  # dataset.h uses lidar/
 
 # The rig simulator (scene, textures, trajectories, sensors) with ground truth.
 add_library(lvba_simulator

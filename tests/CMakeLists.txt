@@ -5,11 +5,12 @@ add_library(lvba_test_support
   support/run_command.cc
   support/temp_dir.cc
   support/data_dir.cc
+  support/simulated_dataset.cc
 )
 target_compile_definitions(lvba_test_support PRIVATE
   LVBA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 target_include_directories(lvba_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lvba_test_support PUBLIC lvba_core)
+target_link_libraries(lvba_test_support PUBLIC lvba_core lvba_dataset lvba_simulator)
 
 # One executable per area keeps link time low on 2 cores.
 function(lvba_add_test name)

@@ -97,7 +97,7 @@ TEST(ChunkPlan, WrittenPlanReadsBackAndBadPlansNameTheFile) {
   EXPECT_THROW(ReadChunkPlan(dir / "nowhere"), IoError);
 }
 
-// One simulated 20-frame recording, run whole and in three chunks of 10 with 4 shared frames.
+// One simulated 20-frame recording, run in three chunks of 10 with 4 shared frames.
 class ChunkedRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -105,13 +105,21 @@ class ChunkedRun : public ::testing::Test {
     const auto sim = testing::RunCommand(kLvba + " simulate --out " + Sim() +
                                          " --frames 20 --width 240 --height 180 --pose-noise 0.05,0.5 --seed 3");
     ASSERT_EQ(sim.exit_code, 0) << sim.output;
-    chunked_ = new testing::CommandResult(testing::RunCommand(
-        kLvba + " run --dataset " + Sim() + " --no-keyframes --quiet --threads 2 --chunk 10 --overlap 4 --jobs 2 --out " +
-        (*dir_ / "chunked")));
   }
   static void TearDownTestSuite() {
     delete chunked_;
+    chunked_ = nullptr;
     delete dir_;
+  }
+  // ctest runs every test in a process of its own, so the chunked run is made on first use:
+  // the test that needs only the recording does not pay for it.
+  static const testing::CommandResult& Chunked() {
+    if (chunked_ == nullptr) {
+      chunked_ = new testing::CommandResult(testing::RunCommand(
+          kLvba + " run --dataset " + Sim() + " --no-keyframes --quiet --threads 2 --chunk 10 --overlap 4 --jobs 2 --out " +
+          (*dir_ / "chunked")));
+    }
+    return *chunked_;
   }
   static std::string Sim() { return *dir_ / "sim"; }
   static nlohmann::json Report(const std::string& run) { return nlohmann::json::parse(Slurp(*dir_ / run + "/report.json")); }
@@ -122,7 +130,7 @@ testing::TempDir* ChunkedRun::dir_ = nullptr;
 testing::CommandResult* ChunkedRun::chunked_ = nullptr;
 
 TEST_F(ChunkedRun, MergedResultIsRefinedWithOneExposureScale) {
-  ASSERT_EQ(chunked_->exit_code, 0) << chunked_->output;
+  ASSERT_EQ(Chunked().exit_code, 0) << Chunked().output;
   const nlohmann::json r = Report("chunked");
   EXPECT_EQ(r["status"], "ok");
   ASSERT_EQ(r["chunks"].size(), 3u);
@@ -154,7 +162,7 @@ TEST_F(ChunkedRun, MergedResultIsRefinedWithOneExposureScale) {
 }
 
 TEST_F(ChunkedRun, GnuParallelAndSlurmTasksGiveTheSameResult) {
-  ASSERT_EQ(chunked_->exit_code, 0) << chunked_->output;
+  ASSERT_EQ(Chunked().exit_code, 0) << Chunked().output;
   const std::string expected = Slurp(*dir_ / "chunked/poses/camera_poses.txt");
   const std::string env = "LVBA_BIN=" + kLvba + " ";
   if (testing::RunCommand("command -v parallel").exit_code == 0) {

@@ -10,11 +10,11 @@
 #include <iomanip>
 
 #include "colmap_io/model_io.h"
-#include "dataset/dataset_loader.h"
 #include "interop/colmap_pcd_export.h"
 #include "interop/colmap_pcd_import.h"
 #include "simulator/simulator.h"
 #include "support/run_command.h"
+#include "support/simulated_dataset.h"
 #include "support/temp_dir.h"
 #include "util/error.h"
 
@@ -29,10 +29,7 @@ class ColmapPcd : public ::testing::Test {
     o.width = 96, o.height = 72;
     o.trajectory = "loop";  // turning and swaying: every angle is non-zero
     o.seed = 6;
-    Simulate(o, dir_ / "sim");
-    DatasetLoadOptions load;
-    load.select_keyframes = false;
-    dataset_ = LoadDataset(dir_ / "sim", load);
+    dataset_ = testing::SimulateAndLoadAllFrames(o, dir_ / "sim");
     std::vector<Rigid3d> lidar;
     for (const LidarFrame& f : dataset_.lidar_frames) lidar.push_back(f.world_from_lidar);
     summary_ = ExportColmapPcd(dataset_, lidar, ColmapPcdExportOptions(), dir_ / "export");

@@ -11,6 +11,7 @@
 #include "evaluation/evaluator.h"
 #include "lidar/scan_io.h"
 #include "simulator/simulator.h"
+#include "support/simulated_dataset.h"
 #include "support/temp_dir.h"
 #include "util/error.h"
 
@@ -34,10 +35,7 @@ class Evaluation : public ::testing::Test {
     o.pose_noise_m = 0, o.pose_noise_deg = 0, o.lidar_drift_m = 0, o.lidar_drift_deg = 0;
     o.exposure_min = 0.6, o.exposure_max = 1.4;
     o.seed = 5;
-    Simulate(o, *dir_ / "sim");
-    DatasetLoadOptions load;
-    load.select_keyframes = false;
-    dataset_ = new Dataset(LoadDataset(*dir_ / "sim", load));
+    dataset_ = new Dataset(testing::SimulateAndLoadAllFrames(o, *dir_ / "sim"));
   }
   static void TearDownTestSuite() {
     delete dataset_;

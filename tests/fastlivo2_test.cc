@@ -15,6 +15,7 @@
 #include "image/image_io.h"
 #include "lidar/scan_io.h"
 #include "simulator/simulator.h"
+#include "support/simulated_dataset.h"
 #include "support/temp_dir.h"
 #include "util/error.h"
 
@@ -57,10 +58,7 @@ TEST(FastLivo2, LoadsTheLayoutAndUndistortsOnce) {
   o.frames = 5;
   o.width = 160, o.height = 120;
   o.seed = 4;
-  Simulate(o, dir / "sim");
-  DatasetLoadOptions load;
-  load.select_keyframes = false;
-  const Dataset folder = LoadDataset(dir / "sim", load);
+  const Dataset folder = testing::SimulateAndLoadAllFrames(o, dir / "sim");
 
   const std::string root = dir / "livo";
   fs::create_directories(root + "/all_image");
@@ -83,6 +81,8 @@ TEST(FastLivo2, LoadsTheLayoutAndUndistortsOnce) {
   WriteTumFile(root + "/all_pcd_body/lidar_poses.txt", lidar_poses);
 
   EXPECT_EQ(DetectDatasetFormat(root), "fastlivo2");
+  DatasetLoadOptions load;
+  load.select_keyframes = false;
   const Dataset livo = LoadDataset(root, load);
   EXPECT_EQ(livo.format, "fastlivo2");
   ASSERT_EQ(livo.camera_frames.size(), folder.camera_frames.size());

@@ -8,6 +8,7 @@
 #include "image/image_io.h"
 #include "lidar/scan_io.h"
 #include "simulator/simulator.h"
+#include "support/simulated_dataset.h"
 #include "support/temp_dir.h"
 #include "util/error.h"
 
@@ -55,8 +56,7 @@ TEST(Simulator, WritesTheFolderFormatWithGroundTruth) {
   SimulatorOptions o = SmallOptions();
   o.exposure_min = 0.6;
   o.exposure_max = 1.4;
-  Simulate(o, dir / "sim");
-  const Dataset d = LoadDataset(dir / "sim", [] { DatasetLoadOptions l; l.select_keyframes = false; return l; }());
+  const Dataset d = testing::SimulateAndLoadAllFrames(o, dir / "sim");
   EXPECT_EQ(d.format, "folder");
   EXPECT_EQ(d.camera_frames.size(), 6u);
   EXPECT_EQ(d.lidar_frames.size(), 6u);
@@ -131,10 +131,7 @@ TEST(Simulator, ImagesAreConsistentWithScansUnderGroundTruthOnly) {
   SimulatorOptions o = SmallOptions();
   o.exposure_min = 0.6;
   o.exposure_max = 1.4;
-  Simulate(o, dir / "sim");
-  DatasetLoadOptions load;
-  load.select_keyframes = false;
-  const Dataset d = LoadDataset(dir / "sim", load);
+  const Dataset d = testing::SimulateAndLoadAllFrames(o, dir / "sim");
   const GroundTruth& gt = *d.ground_truth;
   for (size_t frame : {0u, 3u, 5u}) {
     const Consistency truth = MeasureConsistency(d, frame, gt.world_from_cam[frame]);

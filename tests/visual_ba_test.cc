@@ -4,12 +4,12 @@
 
 #include <algorithm>
 
-#include "dataset/dataset_loader.h"
 #include "evaluation/evaluator.h"
 #include "evaluation/pose_metrics.h"
 #include "pipeline/lidar_stage.h"
 #include "pipeline/visual_stage.h"
 #include "simulator/simulator.h"
+#include "support/simulated_dataset.h"
 #include "support/temp_dir.h"
 #include "visual/photometric_cost.h"
 
@@ -29,10 +29,7 @@ class VisualBA : public ::testing::Test {
     o.lidar_drift_m = 0, o.lidar_drift_deg = 0;
     o.exposure_min = 0.6, o.exposure_max = 1.4;
     o.seed = 3;
-    Simulate(o, *dir_ / "sim");
-    DatasetLoadOptions load;
-    load.select_keyframes = false;
-    dataset_ = new Dataset(LoadDataset(*dir_ / "sim", load));
+    dataset_ = new Dataset(testing::SimulateAndLoadAllFrames(o, *dir_ / "sim"));
     LidarStageOptions lo;
     lo.skip_ba = true;  // LiDAR at ground truth: this tests the visual stage alone
     lidar_ = new LidarStageResult(RunLidarStage(*dataset_, lo));

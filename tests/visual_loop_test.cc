@@ -6,10 +6,10 @@
 
 #include <numeric>
 
-#include "dataset/dataset_loader.h"
 #include "evaluation/pose_metrics.h"
 #include "pipeline/pipeline.h"
 #include "simulator/simulator.h"
+#include "support/simulated_dataset.h"
 #include "support/temp_dir.h"
 
 namespace lvba {
@@ -23,10 +23,7 @@ TEST(VisualLoop, GlobalScenePointsAlignTheRevisitBetter) {
   s.trajectory = "loop";
   s.pose_noise_m = 0.05, s.pose_noise_deg = 0.5;
   s.seed = 5;
-  Simulate(s, dir / "loop");
-  DatasetLoadOptions load;
-  load.select_keyframes = false;
-  const Dataset d = LoadDataset(dir / "loop", load);
+  const Dataset d = testing::SimulateAndLoadAllFrames(s, dir / "loop");
   RunOptions with;
   RunOptions without = with;
   without.visual.global_points = false;

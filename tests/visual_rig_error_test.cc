@@ -7,12 +7,12 @@
 
 #include <algorithm>
 
-#include "dataset/dataset_loader.h"
 #include "evaluation/pose_metrics.h"
 #include "geometry/timed_pose.h"
 #include "pipeline/lidar_stage.h"
 #include "pipeline/visual_stage.h"
 #include "simulator/simulator.h"
+#include "support/simulated_dataset.h"
 #include "support/temp_dir.h"
 
 namespace lvba {
@@ -34,10 +34,7 @@ TEST(VisualRigError, ExtrinsicErrorAndTimeOffsetAreAbsorbedAndRollDoesNotCreep) 
   o.time_offset = 0.03;
   o.exposure_min = 0.6, o.exposure_max = 1.4;
   o.seed = 3;
-  Simulate(o, dir / "sim");
-  DatasetLoadOptions load;
-  load.select_keyframes = false;
-  const Dataset d = LoadDataset(dir / "sim", load);
+  const Dataset d = testing::SimulateAndLoadAllFrames(o, dir / "sim");
   LidarStageOptions lo;
   lo.skip_ba = true;
   const LidarStageResult lidar = RunLidarStage(d, lo);

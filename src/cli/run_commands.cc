@@ -30,25 +30,36 @@ struct RunSwitches {
   bool quiet = false;
 };
 
+// The on/off switches in one table, so that `lvba run --chunk` forwards to each chunk's run
+// exactly the ones that change the result (not --no-eval: the merge evaluates once).
+struct FlagSwitch {
+  const char* name;
+  bool RunSwitches::*value;
+  const char* help;
+  bool forward_to_chunks;
+};
+const FlagSwitch kFlagSwitches[] = {
+    {"--no-global-points", &RunSwitches::no_global_points, "no global scene points (the paper's w/o GSP ablation)", true},
+    {"--no-exposure", &RunSwitches::no_exposure, "no relative exposure times, all eps = 1 (w/o RET ablation)", true},
+    {"--skip-lidar-ba", &RunSwitches::skip_lidar_ba, "keep the input LiDAR poses", true},
+    {"--skip-visual-ba", &RunSwitches::skip_visual_ba, "stop after the LiDAR stage", true},
+    {"--no-eval", &RunSwitches::no_eval, "skip the before/after colorize-and-render evaluation", false},
+};
+
 void AddRunSwitches(CLI::App* cmd, RunSwitches* s) {
   cmd->add_option("--config", s->config, "YAML config (see `lvba default-config` for every key and default)");
-  cmd->add_flag("--no-global-points", s->no_global_points, "no global scene points (the paper's w/o GSP ablation)");
-  cmd->add_flag("--no-exposure", s->no_exposure, "no relative exposure times, all eps = 1 (w/o RET ablation)");
-  cmd->add_flag("--skip-lidar-ba", s->skip_lidar_ba, "keep the input LiDAR poses");
-  cmd->add_flag("--skip-visual-ba", s->skip_visual_ba, "stop after the LiDAR stage");
-  cmd->add_flag("--no-eval", s->no_eval, "skip the before/after colorize-and-render evaluation");
+  for (const FlagSwitch& f : kFlagSwitches) cmd->add_flag(f.name, s->*f.value, f.help);
   cmd->add_option("--threads", s->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", s->quiet, "no progress or log lines on stderr (OUT/lvba.log still has them)");
 }
 
-// The switches again as arguments, for the `lvba run` of each chunk.
+// The switches again as arguments, for the `lvba run` of each chunk (threads are set per job).
 std::vector<std::string> ChildArgs(const RunSwitches& s, const DatasetArgs& data) {
   std::vector<std::string> args;
   if (!s.config.empty()) args.insert(args.end(), {"--config", std::filesystem::absolute(s.config).string()});
-  if (s.no_global_points) args.push_back("--no-global-points");
-  if (s.no_exposure) args.push_back("--no-exposure");
-  if (s.skip_lidar_ba) args.push_back("--skip-lidar-ba");
-  if (s.skip_visual_ba) args.push_back("--skip-visual-ba");
+  for (const FlagSwitch& f : kFlagSwitches) {
+    if (f.forward_to_chunks && s.*f.value) args.push_back(f.name);
+  }
   if (!data.load.initial_poses.empty()) {
     args.insert(args.end(), {"--initial-poses", std::filesystem::absolute(data.load.initial_poses).string()});
   }

@@ -119,6 +119,7 @@ MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vec
 
   // LiDAR frames: from the owner of the nearest camera frame (else any chunk that has the frame).
   auto camera_time = [](const CameraFrame& f) { return f.timestamp; };
+  auto lidar_time = [](const TimedPose& p) { return p.timestamp; };
   for (const LidarFrame& lf : d.lidar_frames) {
     const size_t nearest = NearestInTime(d.camera_frames, lf.timestamp, camera_time);
     std::vector<size_t> order = {owner[nearest]};
@@ -127,11 +128,11 @@ MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vec
     }
     Rigid3d pose = lf.world_from_lidar;
     for (size_t k : order) {
-      const auto& poses = runs[k].lidar;
-      const auto it = std::find_if(poses.begin(), poses.end(),
-                                   [&](const TimedPose& p) { return std::abs(p.timestamp - lf.timestamp) < 1e-6; });
-      if (it != poses.end()) {
-        pose = merged.chunks[k].merged_from_chunk * it->world_from_sensor;
+      const auto& poses = runs[k].lidar;  // ReadTumFile guarantees increasing timestamps
+      if (poses.empty()) continue;
+      const TimedPose& p = poses[NearestInTime(poses, lf.timestamp, lidar_time)];
+      if (std::abs(p.timestamp - lf.timestamp) < 1e-6) {
+        pose = merged.chunks[k].merged_from_chunk * p.world_from_sensor;
         break;
       }
     }
