@@ -43,6 +43,7 @@ add_subdirectory(src)
 add_subdirectory(colmap_io)
 add_subdirectory(lidar)
 add_subdirectory(bench/micro)
+add_subdirectory(bench/probe)
 
 
 add_executable(lvba src/cli/main.cc)
