@@ -2,18 +2,21 @@
 //
 // Why the visual BA's raw camera error is a common offset (issue 6): at the ground-truth poses of
 // a simulated recording (LiDAR at ground truth), how strongly does the photometric cost hold, and
-// how hard does it push, a shift of *all* cameras together along the drive, sideways and up?
-// Prints, per kind of block (plane facing the drive / ground / side; target ahead of or behind
-// the reference; local or global point): the gradient g and Gauss-Newton information h of the
-// summed squared residuals along each common shift, the shift -g/h they imply on their own, and
-// the blocks pushing hardest along the drive. No robust loss and no priors: this is the raw
-// photometric evidence the solver weighs against the pose priors.
+// how hard does it push, a motion of *all* cameras together along the drive, sideways and up?
+// Reports, from the blocks the visual BA would build at the true poses (no priors):
+//   - information h and the Gauss-Newton shift -g/h along each axis, all blocks, plain squares;
+//   - the same weighted as the solver weighs blocks (Huber per patch, the blocks above
+//     outlier_factor times the median rms dropped), with a common rotation left free as well;
+//   - per kind of block (plane facing the drive / ground / side; target ahead of or behind the
+//     reference; local or global point) their g and h;
+//   - the cost along the drive from -4 to +4 cm, and the blocks pushing hardest along it.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,9 +30,27 @@
 namespace lvba {
 namespace {
 
-struct Evidence {
-  double g[3] = {0, 0, 0}, h[3] = {0, 0, 0};  // per metre and per square metre
-  int blocks = 0;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+struct Probe {
+  VisualBAOptions options;
+  int level = 0;
+  VisualFrames frames;
+  std::vector<Rigid3d> truth;  // cam_from_world
+  std::vector<double> exposure;
+  Eigen::Vector3d axes[3];     // along the drive, sideways, up (world)
+};
+
+// One photometric block at the true poses; g and h over the common motion: translations of every
+// camera centre along axes[0..2], then rotations of every camera about its centre about them.
+struct Block {
+  std::string kind;
+  std::shared_ptr<const ReferencePatch> patch;
+  uint32_t ref = 0, target = 0;
+  double distance = 0, rms = 0;
+  Vector6d g;
+  Matrix6d h;
 };
 
 std::string KindOf(const ScenePoint& sp, uint32_t target, const Eigen::Vector3d axes[3]) {
@@ -38,6 +59,134 @@ std::string KindOf(const ScenePoint& sp, uint32_t target, const Eigen::Vector3d 
   else if (std::abs(sp.normal.dot(axes[0])) > 0.7) plane = "facing";
   else if (std::abs(sp.normal.dot(axes[1])) > 0.7) plane = "side";
   return plane + (target > sp.reference ? "/ahead" : "/behind") + (sp.global ? "/global" : "/local");
+}
+
+// Residuals of a block with every camera's centre moved by `shift` (world); false if it fails.
+bool Residuals(const Probe& p, const Block& b, const Eigen::Vector3d& shift, std::vector<double>* r,
+               Eigen::MatrixXd* d_ref = nullptr, Eigen::MatrixXd* d_target = nullptr) {
+  Rigid3d ref = p.truth[b.ref], target = p.truth[b.target];
+  ref.translation -= ref.rotation * shift;
+  target.translation -= target.rotation * shift;
+  double ref_block[7], target_block[7];
+  PoseToBlock(ref, ref_block);
+  PoseToBlock(target, target_block);
+  const double* parameters[4] = {ref_block, target_block, &p.exposure[b.ref], &p.exposure[b.target]};
+  const PhotometricCost cost(b.patch.get(), &p.frames.pyramids[b.target].Level(p.level), p.frames.camera, p.level,
+                             p.options.photometric_sigma);
+  r->resize(cost.num_residuals());
+  if (d_ref == nullptr) return cost.Evaluate(parameters, r->data(), nullptr);
+  Eigen::VectorXd d_eps_ref, d_eps_target;
+  return cost.EvaluateTangent(parameters, r->data(), d_ref, d_target, &d_eps_ref, &d_eps_target);
+}
+
+std::vector<Block> CollectBlocks(const Probe& p, const Dataset& d) {
+  std::vector<Block> blocks;
+  for (const ScenePoint& sp : GenerateScenePoints(p.frames, p.truth, p.level, p.options)) {
+    auto patch = std::make_shared<ReferencePatch>();
+    if (!MakeReferencePatch(sp, p.truth[sp.reference], p.frames, p.level, p.options.patch_size, patch.get())) continue;
+    for (uint32_t t : sp.targets) {
+      Block b;
+      b.kind = KindOf(sp, t, p.axes);
+      b.patch = patch;
+      b.ref = sp.reference, b.target = t;
+      b.distance = (sp.point - d.ground_truth->world_from_cam[sp.reference].translation).norm();
+      std::vector<double> residuals;
+      Eigen::MatrixXd d_ref, d_target;
+      if (!Residuals(p, b, Eigen::Vector3d::Zero(), &residuals, &d_ref, &d_target)) continue;
+      const Eigen::Map<const Eigen::VectorXd> r(residuals.data(), residuals.size());
+      Eigen::MatrixXd j(r.size(), 6);
+      for (int a = 0; a < 3; ++a) {
+        // Left perturbation (pose_manifold.h): moving a centre by c is the tangent translation
+        // -R c; rotating a camera about its centre about world axis a is the tangent rotation R a.
+        const Eigen::Vector3d ref_axis = p.truth[b.ref].rotation * p.axes[a];
+        const Eigen::Vector3d target_axis = p.truth[t].rotation * p.axes[a];
+        j.col(a) = -(d_ref.rightCols(3) * ref_axis + d_target.rightCols(3) * target_axis);
+        j.col(3 + a) = d_ref.leftCols(3) * ref_axis + d_target.leftCols(3) * target_axis;
+      }
+      b.rms = std::sqrt(r.squaredNorm() / r.size());
+      b.g = j.transpose() * r;
+      b.h = j.transpose() * j;
+      blocks.push_back(std::move(b));
+    }
+  }
+  return blocks;
+}
+
+// The solver's weights: Huber on each patch's squared norm (loss_scale sigmas per residual), zero
+// above the outlier limit.
+double SolverWeight(const Probe& p, const Block& b, double limit) {
+  if (b.rms > limit) return 0;
+  return b.rms > p.options.loss_scale ? p.options.loss_scale / b.rms : 1.0;
+}
+
+void Report(const Probe& p, const std::vector<Block>& blocks) {
+  const char* names[3] = {"along", "side", "up"};
+  Vector6d g = Vector6d::Zero();
+  Matrix6d h = Matrix6d::Zero();
+  for (const Block& b : blocks) g += b.g, h += b.h;
+  std::printf("%zu blocks at level %d, support radius %.2f m; plain squares, translation only:\n", blocks.size(), p.level,
+              p.options.support_radius);
+  for (int k = 0; k < 3; ++k) {
+    std::printf("  %-5s: information %8.2f per cm^2, implied common shift %7.2f cm\n", names[k], h(k, k) * 1e-4,
+                -100 * g[k] / h(k, k));
+  }
+  std::vector<double> rms;
+  for (const Block& b : blocks) rms.push_back(b.rms);
+  std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+  const double limit = p.options.outlier_factor * rms[rms.size() / 2];
+  Vector6d gw = Vector6d::Zero();
+  Matrix6d hw = Matrix6d::Zero();
+  for (const Block& b : blocks) {
+    const double w = SolverWeight(p, b, limit);
+    gw += w * b.g, hw += w * b.h;
+  }
+  const Vector6d step = -hw.ldlt().solve(gw);
+  const Eigen::Matrix3d marginal = hw.topLeftCorner<3, 3>() - hw.topRightCorner<3, 3>() *
+                                                                  hw.bottomRightCorner<3, 3>().ldlt().solve(hw.bottomLeftCorner<3, 3>());
+  std::printf("weighted as the solver does (outliers above %.2f sigma rms), common rotation free:\n", limit);
+  for (int k = 0; k < 3; ++k) {
+    std::printf("  %-5s: information %8.2f per cm^2, implied shift %6.2f cm, rotation about it %6.3f deg\n", names[k],
+                marginal(k, k) * 1e-4, 100 * step[k], step[3 + k] * 180 / M_PI);
+  }
+
+  std::map<std::string, std::pair<int, Vector6d>> by_kind;
+  std::map<std::string, Matrix6d> h_by_kind;
+  for (const Block& b : blocks) {
+    auto& [count, gk] = by_kind.try_emplace(b.kind, 0, Vector6d::Zero()).first->second;
+    ++count, gk += b.g;
+    h_by_kind.try_emplace(b.kind, Matrix6d::Zero()).first->second += b.h;
+  }
+  std::printf("%-22s %6s | g per cm, h per cm^2 (plain): along | side | up\n", "kind", "blocks");
+  for (const auto& [kind, entry] : by_kind) {
+    const Matrix6d& hk = h_by_kind[kind];
+    std::printf("%-22s %6d | %8.1f %7.2f | %8.1f %7.2f | %8.1f %7.2f\n", kind.c_str(), entry.first, entry.second[0] * 0.01,
+                hk(0, 0) * 1e-4, entry.second[1] * 0.01, hk(1, 1) * 1e-4, entry.second[2] * 0.01, hk(2, 2) * 1e-4);
+  }
+
+  std::printf("cost (sum of squares) with every camera moved along the drive:\n");
+  for (int step_mm = -40; step_mm <= 40; step_mm += 5) {
+    double plain = 0, weighted = 0;
+    for (const Block& b : blocks) {
+      std::vector<double> r;
+      if (!Residuals(p, b, 1e-3 * step_mm * p.axes[0], &r)) continue;
+      double sq = 0;
+      for (double v : r) sq += v * v;
+      const double s2 = p.options.loss_scale * p.options.loss_scale * r.size();
+      plain += sq;
+      if (b.rms <= limit) weighted += sq <= s2 ? sq : 2 * std::sqrt(s2 * sq) - s2;
+    }
+    std::printf("  %+5.1f cm: plain %12.1f  as weighted by the solver %12.1f\n", 0.1 * step_mm, plain, weighted);
+  }
+
+  std::vector<const Block*> order;
+  for (const Block& b : blocks) order.push_back(&b);
+  std::sort(order.begin(), order.end(), [](const Block* a, const Block* b) { return std::abs(a->g[0]) > std::abs(b->g[0]); });
+  std::printf("hardest pushes along the drive (g > 0: towards moving all cameras back):\n");
+  for (size_t i = 0; i < std::min<size_t>(15, order.size()); ++i) {
+    const Block& b = *order[i];
+    std::printf("  %-20s ref %3u target %3u  %5.1f m  rms %5.2f sigma  g %8.1f  h %8.1f\n", b.kind.c_str(), b.ref, b.target,
+                b.distance, b.rms, b.g[0], b.h(0, 0));
+  }
 }
 
 int Main(int argc, char** argv) {
@@ -52,105 +201,30 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "%s: no ground truth (gt/)\n", argv[1]);
     return 2;
   }
-  const int level = argc > 2 ? std::atoi(argv[2]) : 0;
-  VisualBAOptions o;
-  if (argc > 3) o.support_radius = std::atof(argv[3]);
-  LidarStageOptions lo;
-  lo.skip_ba = true;  // the input LiDAR poses: ground truth when simulated without drift
-  const LidarStageResult lidar = RunLidarStage(d, lo);
-  const size_t n = d.camera_frames.size();
-  VisualFrames frames;
-  frames.camera = &d.rig.camera;
-  frames.plane_points = &lidar.plane_points;
-  frames.visibility = lidar.visibility.get();
+  Probe p;
+  p.level = argc > 2 ? std::atoi(argv[2]) : 0;
+  if (argc > 3) p.options.support_radius = std::atof(argv[3]);
+  LidarStageOptions lidar_options;
+  lidar_options.skip_ba = true;  // the input LiDAR poses: ground truth when simulated without drift
+  const LidarStageResult lidar = RunLidarStage(d, lidar_options);
+  p.frames.camera = &d.rig.camera;
+  p.frames.plane_points = &lidar.plane_points;
+  p.frames.visibility = lidar.visibility.get();
   std::vector<TimedPose> trajectory;
   for (size_t j = 0; j < d.lidar_frames.size(); ++j) trajectory.push_back({d.lidar_frames[j].timestamp, lidar.world_from_lidar[j]});
-  std::vector<Rigid3d> truth(n);
-  std::vector<double> exposure(n);
   const GroundTruth& gt = *d.ground_truth;
+  const size_t n = d.camera_frames.size();
   for (size_t i = 0; i < n; ++i) {
-    frames.pyramids.emplace_back(ReadImageRgb8(d.camera_frames[i].image_path), o.pyramid_levels, o.image_blur_sigma);
-    frames.nearest_lidar.push_back(static_cast<uint32_t>(NearestPoseIndex(trajectory, d.camera_frames[i].timestamp)));
-    truth[i] = gt.world_from_cam[i].Inverse();
-    exposure[i] = gt.exposures.at(d.camera_frames[i].name) / gt.exposures.at(d.camera_frames[0].name);
+    p.frames.pyramids.emplace_back(ReadImageRgb8(d.camera_frames[i].image_path), p.options.pyramid_levels,
+                                   p.options.image_blur_sigma);
+    p.frames.nearest_lidar.push_back(static_cast<uint32_t>(NearestPoseIndex(trajectory, d.camera_frames[i].timestamp)));
+    p.truth.push_back(gt.world_from_cam[i].Inverse());
+    p.exposure.push_back(gt.exposures.at(d.camera_frames[i].name) / gt.exposures.at(d.camera_frames[0].name));
   }
-  const Eigen::Vector3d along = (gt.world_from_cam[n - 1].translation - gt.world_from_cam[0].translation).normalized();
-  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d axes[3] = {along, up.cross(along).normalized(), up};
-
-  std::map<std::string, Evidence> by_kind;
-  Evidence all;
-  struct Push {
-    double g;
-    std::string what;
-  };
-  std::vector<Push> pushes;
-  // Per block: rms and the along-drive g, h, for the robust estimate below.
-  struct Along {
-    double rms, g, h;
-  };
-  std::vector<Along> along_blocks;
-  for (const ScenePoint& sp : GenerateScenePoints(frames, truth, level, o)) {
-    ReferencePatch patch;
-    if (!MakeReferencePatch(sp, truth[sp.reference], frames, level, o.patch_size, &patch)) continue;
-    for (uint32_t t : sp.targets) {
-      const PhotometricCost cost(&patch, &frames.pyramids[t].Level(level), frames.camera, level, o.photometric_sigma);
-      double ref_block[7], target_block[7];
-      PoseToBlock(truth[sp.reference], ref_block);
-      PoseToBlock(truth[t], target_block);
-      const double* parameters[4] = {ref_block, target_block, &exposure[sp.reference], &exposure[t]};
-      std::vector<double> residuals(cost.num_residuals());
-      Eigen::MatrixXd d_ref, d_target;
-      Eigen::VectorXd d_eps_ref, d_eps_target;
-      if (!cost.EvaluateTangent(parameters, residuals.data(), &d_ref, &d_target, &d_eps_ref, &d_eps_target)) continue;
-      const Eigen::Map<const Eigen::VectorXd> r(residuals.data(), residuals.size());
-      const std::string kind = KindOf(sp, t, axes);
-      Evidence& e = by_kind[kind];
-      ++e.blocks, ++all.blocks;
-      for (int k = 0; k < 3; ++k) {
-        // Moving a camera centre by c is the tangent translation -R c (left perturbation, pose_manifold.h).
-        const Eigen::VectorXd dr = d_ref.rightCols(3) * (-(truth[sp.reference].rotation * axes[k])) +
-                                   d_target.rightCols(3) * (-(truth[t].rotation * axes[k]));
-        const double g = r.dot(dr), h = dr.squaredNorm();
-        e.g[k] += g, e.h[k] += h, all.g[k] += g, all.h[k] += h;
-        if (k != 0) continue;
-        along_blocks.push_back({std::sqrt(r.squaredNorm() / r.size()), g, h});
-        char line[200];
-        std::snprintf(line, sizeof(line), "%-20s ref %3u target %3u  %5.1f m  rms %5.2f sigma  g %8.1f  h %8.1f", kind.c_str(),
-                      sp.reference, t, (sp.point - gt.world_from_cam[sp.reference].translation).norm(),
-                      std::sqrt(r.squaredNorm() / r.size()), g, h);
-        pushes.push_back({g, line});
-      }
-    }
-  }
-  const char* names[3] = {"along", "side", "up"};
-  std::printf("%d blocks at level %d, support radius %.2f m\n", all.blocks, level, o.support_radius);
-  for (int k = 0; k < 3; ++k) {
-    std::printf("  %-5s: information %8.2f per cm^2, implied common shift %6.2f cm\n", names[k], all.h[k] * 1e-4,
-                all.h[k] > 0 ? -100 * all.g[k] / all.h[k] : 0.0);
-  }
-  // As the solver weighs them: Huber per patch (weight loss_scale / rms above loss_scale), then
-  // without the blocks above outlier_factor times the median rms.
-  std::vector<double> rms;
-  for (const Along& a : along_blocks) rms.push_back(a.rms);
-  std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
-  const double limit = o.outlier_factor * rms[rms.size() / 2];
-  double g_robust = 0, h_robust = 0;
-  for (const Along& a : along_blocks) {
-    if (a.rms > limit) continue;
-    const double w = a.rms > o.loss_scale ? o.loss_scale / a.rms : 1.0;
-    g_robust += w * a.g, h_robust += w * a.h;
-  }
-  std::printf("  along, as the solver weighs blocks (Huber, outliers above %.2f sigma rms dropped): implied shift %.2f cm\n",
-              limit, -100 * g_robust / h_robust);
-  std::printf("%-22s %6s | %s\n", "kind", "blocks", "g per cm, h per cm^2: along | side | up");
-  for (const auto& [kind, e] : by_kind) {
-    std::printf("%-22s %6d | %8.1f %7.2f | %8.1f %7.2f | %8.1f %7.2f\n", kind.c_str(), e.blocks, e.g[0] * 0.01, e.h[0] * 1e-4,
-                e.g[1] * 0.01, e.h[1] * 1e-4, e.g[2] * 0.01, e.h[2] * 1e-4);
-  }
-  std::sort(pushes.begin(), pushes.end(), [](const Push& a, const Push& b) { return std::abs(a.g) > std::abs(b.g); });
-  std::printf("hardest pushes along the drive (g > 0: towards moving all cameras back):\n");
-  for (size_t i = 0; i < std::min<size_t>(15, pushes.size()); ++i) std::printf("  %s\n", pushes[i].what.c_str());
+  p.axes[0] = (gt.world_from_cam[n - 1].translation - gt.world_from_cam[0].translation).normalized();
+  p.axes[2] = Eigen::Vector3d::UnitZ();
+  p.axes[1] = p.axes[2].cross(p.axes[0]).normalized();
+  Report(p, CollectBlocks(p, d));
   return 0;
 }
 
