@@ -11,6 +11,7 @@
 
 #include "colmap_io/database.h"
 #include "colmap_io/model_io.h"
+#include "lidar/scan_io.h"
 #include "pipeline/run_config.h"
 #include "support/run_command.h"
 #include "support/temp_dir.h"
@@ -73,6 +74,11 @@ TEST_F(Run, WritesEveryOutputAndMetricsImprove) {
     for (const char* key : {"psnr", "ssim", "coverage", "n_images"}) EXPECT_TRUE(m[stage].contains(key)) << stage << key;
   }
   EXPECT_GT(m["final"]["psnr"].get<double>(), m["initial"]["psnr"].get<double>() + 1.0);
+  // The coloured map reads back (colour and normal properties after x y z), one vertex per map point.
+  std::ifstream ply_file(out + "/map_rgb.ply", std::ios::binary);
+  const std::string ply((std::istreambuf_iterator<char>(ply_file)), std::istreambuf_iterator<char>());
+  EXPECT_NE(ply.find("property uchar red\nproperty uchar green\nproperty uchar blue\nproperty float nx"), std::string::npos);
+  EXPECT_EQ(ReadScan(out + "/map_rgb.ply").points.size(), report["counts"]["map_points"].get<size_t>());
   EXPECT_TRUE(report["guards"]["lidar_ba_optimised"].get<bool>());
   EXPECT_TRUE(report["guards"]["visual_frames_kept_at_input"].empty());
   ASSERT_FALSE(report["stages"].empty());

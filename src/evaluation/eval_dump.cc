@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <stdexcept>
 
 #include "evaluation/evaluator.h"
 #include "image/image_io.h"
@@ -64,18 +65,24 @@ void WritePsnrPlotSvg(const std::string& path, const std::vector<ImageEvaluation
   file.Commit();
 }
 
-void WriteRadianceMapPly(const std::string& path, const RadianceMap& map) {
+void WriteRadianceMapPly(const std::string& path, const RadianceMap& map, const std::vector<Eigen::Vector3f>* normals) {
+  if (normals != nullptr && normals->size() != map.Size()) {
+    throw std::invalid_argument("WriteRadianceMapPly: one normal per map point expected");
+  }
   AtomicFile file(path);
   std::ostream& s = file.stream();
-  s << "ply\nformat binary_little_endian 1.0\ncomment lvba radiance map (exposure-compensated colour)\n"
+  s << "ply\nformat binary_little_endian 1.0\ncomment lvba coloured map: exposure-compensated radiance"
+    << (normals != nullptr ? ", LiDAR plane normals (0 where none)" : "") << "\n"
     << "element vertex " << map.Size() << "\nproperty float x\nproperty float y\nproperty float z\n"
-    << "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
+    << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  if (normals != nullptr) s << "property float nx\nproperty float ny\nproperty float nz\n";
+  s << "end_header\n";
   for (size_t i = 0; i < map.Size(); ++i) {
     s.write(reinterpret_cast<const char*>(map.xyz[i].data()), 3 * sizeof(float));
-    for (int c = 0; c < 3; ++c) {
-      const uint8_t v = static_cast<uint8_t>(std::clamp(std::lround(map.radiance[i][c]), 0l, 255l));
-      s.write(reinterpret_cast<const char*>(&v), 1);
-    }
+    uint8_t rgb[3];
+    for (int c = 0; c < 3; ++c) rgb[c] = static_cast<uint8_t>(std::clamp(std::lround(map.radiance[i][c]), 0l, 255l));
+    s.write(reinterpret_cast<const char*>(rgb), 3);
+    if (normals != nullptr) s.write(reinterpret_cast<const char*>((*normals)[i].data()), 3 * sizeof(float));
   }
   file.Commit();
 }

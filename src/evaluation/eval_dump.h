@@ -16,7 +16,9 @@ void WriteComparisonPng(const std::string& dir, const std::string& image_name, c
                         const ImageRgb8& raw);
 // A self-contained SVG line plot of PSNR per evaluated image.
 void WritePsnrPlotSvg(const std::string& path, const std::vector<ImageEvaluation>& images);
-// Binary little-endian PLY: float x y z, uchar red green blue (radiance clamped to 8 bits).
-void WriteRadianceMapPly(const std::string& path, const RadianceMap& map);
+// Binary little-endian PLY: float x y z, uchar red green blue (radiance clamped to 8 bits) and,
+// with `normals` (one per map point), float nx ny nz.
+void WriteRadianceMapPly(const std::string& path, const RadianceMap& map,
+                         const std::vector<Eigen::Vector3f>* normals = nullptr);
 
 }  // namespace lvba

@@ -8,6 +8,7 @@
 #include "colmap_io/model_io.h"
 #include "colmap_io/project_ini.h"
 #include "colmap_io/two_view_geometry.h"
+#include "evaluation/eval_dump.h"
 #include "geometry/timed_pose.h"
 #include "geometry/voxel_key.h"
 #include "util/atomic_file.h"
@@ -120,23 +121,6 @@ std::vector<Eigen::Vector3f> MapNormals(const RadianceMap& map, const std::vecto
 
 uint8_t Channel(float v) { return static_cast<uint8_t>(std::clamp(std::lround(v), 0l, 255l)); }
 
-void WriteMapPly(const std::string& path, const RadianceMap& map, const std::vector<Eigen::Vector3f>& normals) {
-  AtomicFile file(path);
-  std::ostream& s = file.stream();
-  s << "ply\nformat binary_little_endian 1.0\ncomment lvba coloured map: exposure-compensated radiance, LiDAR "
-       "plane normals (0 where none)\n"
-    << "element vertex " << map.Size() << "\nproperty float x\nproperty float y\nproperty float z\n"
-    << "property uchar red\nproperty uchar green\nproperty uchar blue\n"
-    << "property float nx\nproperty float ny\nproperty float nz\nend_header\n";
-  for (size_t i = 0; i < map.Size(); ++i) {
-    s.write(reinterpret_cast<const char*>(map.xyz[i].data()), 3 * sizeof(float));
-    const uint8_t rgb[3] = {Channel(map.radiance[i][0]), Channel(map.radiance[i][1]), Channel(map.radiance[i][2])};
-    s.write(reinterpret_cast<const char*>(rgb), 3);
-    s.write(reinterpret_cast<const char*>(normals[i].data()), 3 * sizeof(float));
-  }
-  file.Commit();
-}
-
 // ASCII PCD with PCL's packed rgb float, readable by pcl_viewer and CloudCompare.
 void WriteMapPcd(const std::string& path, const RadianceMap& map, const std::vector<Eigen::Vector3f>& normals) {
   AtomicFile file(path, false);
@@ -186,7 +170,7 @@ ExportCounts WriteRunOutputs(const RunProducts& p, const std::string& dir, const
   std::vector<bool> all(d.camera_frames.size(), true);
   const RadianceMap map = BuildRadianceMap(d, p.world_from_lidar, p.world_from_cam, p.exposures, all, p.map);
   const std::vector<Eigen::Vector3f> normals = MapNormals(map, p.plane_points, p.map.voxel_size);
-  WriteMapPly(dir + "/map_rgb.ply", map, normals);
+  WriteRadianceMapPly(dir + "/map_rgb.ply", map, &normals);
   if (p.write_pcd) WriteMapPcd(dir + "/map_rgb.pcd", map, normals);
   counts.map_points = map.Size();
   return counts;
