@@ -21,9 +21,8 @@
 #include <vector>
 
 #include "dataset/dataset_loader.h"
-#include "geometry/timed_pose.h"
-#include "image/image_io.h"
 #include "pipeline/lidar_stage.h"
+#include "pipeline/visual_stage.h"
 #include "visual/photometric_cost.h"
 #include "visual/scene_points.h"
 
@@ -207,17 +206,10 @@ int Main(int argc, char** argv) {
   LidarStageOptions lidar_options;
   lidar_options.skip_ba = true;  // the input LiDAR poses: ground truth when simulated without drift
   const LidarStageResult lidar = RunLidarStage(d, lidar_options);
-  p.frames.camera = &d.rig.camera;
-  p.frames.plane_points = &lidar.plane_points;
-  p.frames.visibility = lidar.visibility.get();
-  std::vector<TimedPose> trajectory;
-  for (size_t j = 0; j < d.lidar_frames.size(); ++j) trajectory.push_back({d.lidar_frames[j].timestamp, lidar.world_from_lidar[j]});
+  p.frames = LoadVisualFrames(d, lidar, p.options);
   const GroundTruth& gt = *d.ground_truth;
   const size_t n = d.camera_frames.size();
   for (size_t i = 0; i < n; ++i) {
-    p.frames.pyramids.emplace_back(ReadImageRgb8(d.camera_frames[i].image_path), p.options.pyramid_levels,
-                                   p.options.image_blur_sigma);
-    p.frames.nearest_lidar.push_back(static_cast<uint32_t>(NearestPoseIndex(trajectory, d.camera_frames[i].timestamp)));
     p.truth.push_back(gt.world_from_cam[i].Inverse());
     p.exposure.push_back(gt.exposures.at(d.camera_frames[i].name) / gt.exposures.at(d.camera_frames[0].name));
   }

@@ -8,9 +8,19 @@
 
 namespace lvba {
 
-VisualStageResult RunVisualStage(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options) {
-  const std::string problem = options.Check();
-  if (!problem.empty()) throw OptionError(problem);
+namespace {
+
+std::vector<TimedPose> LidarTrajectory(const Dataset& dataset, const LidarStageResult& lidar) {
+  std::vector<TimedPose> trajectory;
+  for (size_t j = 0; j < dataset.lidar_frames.size(); ++j) {
+    trajectory.push_back({dataset.lidar_frames[j].timestamp, lidar.world_from_lidar[j]});
+  }
+  return trajectory;
+}
+
+}  // namespace
+
+VisualFrames LoadVisualFrames(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options) {
   const size_t n = dataset.camera_frames.size();
   VisualFrames frames;
   frames.camera = &dataset.rig.camera;
@@ -26,14 +36,22 @@ VisualStageResult RunVisualStage(const Dataset& dataset, const LidarStageResult&
       progress.Tick();
     }
   }
-  std::vector<TimedPose> lidar_trajectory;
-  for (size_t j = 0; j < dataset.lidar_frames.size(); ++j) {
-    lidar_trajectory.push_back({dataset.lidar_frames[j].timestamp, lidar.world_from_lidar[j]});
+  const std::vector<TimedPose> trajectory = LidarTrajectory(dataset, lidar);
+  for (const CameraFrame& frame : dataset.camera_frames) {
+    frames.nearest_lidar.push_back(static_cast<uint32_t>(NearestPoseIndex(trajectory, frame.timestamp)));
   }
+  return frames;
+}
+
+VisualStageResult RunVisualStage(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options) {
+  const std::string problem = options.Check();
+  if (!problem.empty()) throw OptionError(problem);
+  const size_t n = dataset.camera_frames.size();
+  const VisualFrames frames = LoadVisualFrames(dataset, lidar, options);
+  const std::vector<TimedPose> lidar_trajectory = LidarTrajectory(dataset, lidar);
   std::vector<Rigid3d> initial(n), priors(n);
   for (size_t i = 0; i < n; ++i) {
     const double t = dataset.camera_frames[i].timestamp;
-    frames.nearest_lidar.push_back(static_cast<uint32_t>(NearestPoseIndex(lidar_trajectory, t)));
     initial[i] = lidar.world_from_cam[i].Inverse();
     priors[i] = (InterpolatePose(lidar_trajectory, t) * dataset.rig.lidar_from_cam).Inverse();
   }

@@ -17,6 +17,11 @@ struct VisualStageResult {
   VisualBAResult ba;                    // scene: image ids are camera frame indices, names the frames'
 };
 
+// What the visual BA reads of a dataset and the LiDAR stage: the image pyramids (options'
+// levels and blur), each frame's nearest LiDAR frame, the plane points and the visibility map
+// (pointers into `dataset` and `lidar`, which must outlive the result).
+VisualFrames LoadVisualFrames(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options);
+
 VisualStageResult RunVisualStage(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options);
 
 }  // namespace lvba
