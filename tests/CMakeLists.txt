@@ -52,7 +52,7 @@ target_include_directories(point_cloud_format_tests SYSTEM PRIVATE ${PCL_INCLUDE
 target_compile_definitions(point_cloud_format_tests PRIVATE ${PCL_DEFINITIONS})
 lvba_add_test(lidar_ba_tests lidar_ba_test.cc sweep_deskew_test.cc)
 target_link_libraries(lidar_ba_tests PRIVATE lvba_pipeline)
-lvba_add_test(visual_tests photometric_cost_test.cc visual_ba_test.cc visual_rig_error_test.cc visual_loop_test.cc)
+lvba_add_test(visual_tests photometric_cost_test.cc pose_prior_test.cc visual_ba_test.cc visual_rig_error_test.cc visual_loop_test.cc)
 target_link_libraries(visual_tests PRIVATE lvba_visual lvba_pipeline)
 lvba_add_test(run_tests run_test.cc run_faults_test.cc degenerate_scene_test.cc)
 target_link_libraries(run_tests PRIVATE lvba_pipeline)

@@ -120,8 +120,14 @@ TEST(TimedPose, NearestAndInterpolatedPose) {
   EXPECT_EQ(NearestPoseIndex(poses, 1.6), 2u);
   EXPECT_EQ(NearestPoseIndex(poses, 99.0), 4u);
   EXPECT_NEAR(InterpolatePose(poses, 2.25).translation.x(), 2.25, 1e-12);
-  EXPECT_NEAR(InterpolatePose(poses, -1.0).translation.x(), 0.0, 1e-12);
-  EXPECT_NEAR(InterpolatePose(poses, 7.0).translation.x(), 4.0, 1e-12);
+  // Just outside the ends the end segment's motion continues (a camera frame after the last LiDAR
+  // frame); farther out it is held one segment beyond the end.
+  EXPECT_NEAR(InterpolatePose(poses, -0.5).translation.x(), -0.5, 1e-12);
+  EXPECT_NEAR(InterpolatePose(poses, 4.2).translation.x(), 4.2, 1e-12);
+  EXPECT_NEAR(InterpolatePose(poses, -3.0).translation.x(), -1.0, 1e-12);
+  EXPECT_NEAR(InterpolatePose(poses, 7.0).translation.x(), 5.0, 1e-12);
+  const std::vector<TimedPose> one(poses.begin(), poses.begin() + 1);
+  EXPECT_NEAR(InterpolatePose(one, 3.0).translation.x(), 0.0, 1e-12);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "dataset/dataset_loader.h"
@@ -57,10 +58,13 @@ TEST_F(KittiRaw, OxtsPosesStartAtTheOriginAndFollowTheDrive) {
   const Dataset& d = *dataset_;
   const std::string calib = testing::KittiRawDrive() + "/..";
   const Rigid3d imu_from_velo = KittiCalibFile(calib + "/calib_imu_to_velo.txt").RigidFromRT("R", "T").Inverse();
-  // The first scan precedes the first OXTS sample, so its pose is the first IMU pose (the world
-  // origin) times the LiDAR mounting.
+  // The first scan (24.957 s) precedes the first OXTS sample (the world origin, 24.970 s), so its
+  // pose continues the first OXTS segment backwards: 12.2 ms at about 10.8 m/s, 13 cm behind the
+  // origin along the drive (the IMU's +x), turned by next to nothing.
   const Rigid3d world_from_imu0 = d.lidar_frames[0].world_from_lidar * imu_from_velo.Inverse();
-  EXPECT_LT(world_from_imu0.translation.norm(), 0.02);
+  EXPECT_NEAR(world_from_imu0.translation.x(), -0.13, 0.02);
+  EXPECT_LT(std::abs(world_from_imu0.translation.y()), 0.02);
+  EXPECT_LT(std::abs(world_from_imu0.translation.z()), 0.02);
   EXPECT_LT(RotationDifferenceDeg(world_from_imu0.rotation, Eigen::Quaterniond::Identity()), 0.05);
   // The car drives forward at about 10 m/s: ~1 m between frames, along the LiDAR's +x.
   for (size_t i = 1; i < 51; ++i) {

@@ -22,14 +22,7 @@ class VisualBA : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new testing::TempDir();
-    SimulatorOptions o;
-    o.frames = 16;
-    o.width = 320, o.height = 240;
-    o.pose_noise_m = 0.1, o.pose_noise_deg = 1.0;
-    o.lidar_drift_m = 0, o.lidar_drift_deg = 0;
-    o.exposure_min = 0.6, o.exposure_max = 1.4;
-    o.seed = 3;
-    dataset_ = new Dataset(testing::SimulateAndLoadAllFrames(o, *dir_ / "sim"));
+    dataset_ = new Dataset(testing::SimulateAndLoadAllFrames(testing::SmallStreet(3, 0.1, 1.0), *dir_ / "sim"));
     LidarStageOptions lo;
     lo.skip_ba = true;  // LiDAR at ground truth: this tests the visual stage alone
     lidar_ = new LidarStageResult(RunLidarStage(*dataset_, lo));
@@ -62,31 +55,34 @@ Dataset* VisualBA::dataset_ = nullptr;
 LidarStageResult* VisualBA::lidar_ = nullptr;
 VisualStageResult* VisualBA::full_ = nullptr;
 
-TEST_F(VisualBA, ConvergesFromTenCentimetresAndOneDegreeAndRecoversExposures) {
-  const VisualStageResult& r = *full_;
+// The issue's bounds on a visual stage result: median camera error under 1 cm and 0.1 deg (raw,
+// in the LiDAR map's frame), exposures within 2 % of the truth.
+void ExpectIssueBounds(const VisualStageResult& r, const Dataset& d) {
   EXPECT_TRUE(r.ba.flagged_frames.empty());
   EXPECT_GT(r.ba.global_points, 0u);
   std::vector<double> t, rot;
   for (size_t i = 0; i < r.world_from_cam.size(); ++i) {
-    t.push_back(TranslationDifference(r.world_from_cam[i], dataset_->ground_truth->world_from_cam[i]));
-    rot.push_back(RotationDifferenceDeg(r.world_from_cam[i].rotation, dataset_->ground_truth->world_from_cam[i].rotation));
+    t.push_back(TranslationDifference(r.world_from_cam[i], d.ground_truth->world_from_cam[i]));
+    rot.push_back(RotationDifferenceDeg(r.world_from_cam[i].rotation, d.ground_truth->world_from_cam[i].rotation));
   }
   std::sort(t.begin(), t.end());
   std::sort(rot.begin(), rot.end());
-  // Measured (4x4-supersampled images): rotation 0.04-0.08 deg median from 0.84 deg; relative
-  // poses within 2-3 mm after rigid alignment; the raw translation error (0.7-3 cm, seed and
-  // settings dependent) is a common offset of all cameras along the road and sideways, the
-  // directions a fixed LiDAR map observes only through small plane-distance changes (README,
-  // Visual BA, "Where it stands"). The issue's 1 cm raw bound is not met; see the note.
-  EXPECT_LT(t[t.size() / 2], 0.04);
+  EXPECT_LT(t[t.size() / 2], 0.01);
   EXPECT_LT(rot[rot.size() / 2], 0.1);
-  std::vector<Rigid3d> truth_poses = dataset_->ground_truth->world_from_cam;
-  EXPECT_LT(ComputePoseErrors(r.world_from_cam, truth_poses).translation_aligned.median, 0.01);
-  const std::vector<double> truth = TrueExposures();
-  for (size_t i = 0; i < truth.size(); ++i) {
-    EXPECT_NEAR(r.exposures[i] / r.exposures[0], truth[i] / truth[0], 0.02 * truth[i] / truth[0]) << i;
+  EXPECT_LT(ComputePoseErrors(r.world_from_cam, d.ground_truth->world_from_cam).translation_aligned.median, 0.01);
+  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
+    const double truth = d.ground_truth->exposures.at(d.camera_frames[i].name) /
+                         d.ground_truth->exposures.at(d.camera_frames[0].name);
+    EXPECT_NEAR(r.exposures[i] / r.exposures[0], truth, 0.02 * truth) << i;
   }
-  EXPECT_GT(Psnr(r.world_from_cam, r.exposures), Psnr(dataset_->ground_truth->world_from_cam, truth) - 0.5);
+}
+
+TEST_F(VisualBA, ConvergesFromTenCentimetresAndOneDegreeAndRecoversExposures) {
+  const VisualStageResult& r = *full_;
+  // Measured (4x4-supersampled images): 0.20 cm / 0.04-0.08 deg median from 8 cm / 0.84 deg,
+  // relative poses within 2 mm, exposures within 0.1 %, PSNR above the ground truth's.
+  ExpectIssueBounds(r, *dataset_);
+  EXPECT_GT(Psnr(r.world_from_cam, r.exposures), Psnr(dataset_->ground_truth->world_from_cam, TrueExposures()) - 0.5);
   // The scene points come out as COLMAP points3D: reference first, then targets, with normals.
   ASSERT_FALSE(r.ba.scene.Points3D().empty());
   EXPECT_EQ(r.ba.scene.Validate(), "");
@@ -94,6 +90,18 @@ TEST_F(VisualBA, ConvergesFromTenCentimetresAndOneDegreeAndRecoversExposures) {
     EXPECT_GE(point.track.size(), 2u);
     EXPECT_TRUE(point.normal.has_value());
   }
+}
+
+// Another street (seed 5: low-texture concrete, a flat box beside the road), where the
+// photometric optimum of a common camera shift is furthest from the truth (README, Visual BA):
+// the same bounds hold because the cameras as a whole follow the LiDAR map.
+TEST(VisualBAOtherStreet, MeetsTheSameBounds) {
+  testing::TempDir dir;
+  const Dataset d = testing::SimulateAndLoadAllFrames(testing::SmallStreet(5, 0.1, 1.0), dir / "sim");
+  LidarStageOptions lo;
+  lo.skip_ba = true;
+  const VisualStageResult r = RunVisualStage(d, RunLidarStage(d, lo), VisualBAOptions());
+  ExpectIssueBounds(r, d);  // measured 0.29 cm
 }
 
 TEST_F(VisualBA, WithoutExposureEstimationPsnrIsLower) {

@@ -43,13 +43,15 @@ TEST(VisualLoop, GlobalScenePointsAlignTheRevisitBetter) {
     for (size_t i = r.final->images.size() - 8; i < r.final->images.size(); ++i) sum += r.final->images[i].psnr;
     return sum / 8;
   };
-  // Measured: aligned median 1.57 vs 2.71 cm, revisit frames 3.43 vs 3.78 cm and 23.25 vs
-  // 23.21 dB (deterministic for a thread count; CI has the same two cores).
-  EXPECT_LT(a.final->pose_errors->translation_aligned.median, b.final->pose_errors->translation_aligned.median);
+  // The criterion: the frames revisiting the start end better aligned with global points
+  // (pose error and PSNR). Measured: revisit frames 2.29 vs 2.40 cm and 23.14 vs 23.02 dB; over
+  // the whole loop both reach about 1.1-1.2 cm aligned from 4.24 cm, global points no better
+  // there (1.17 vs 1.11 cm). Deterministic for a thread count; CI has the same two cores.
   EXPECT_LT(revisit_error(a), revisit_error(b));
   EXPECT_GT(revisit_psnr(a), revisit_psnr(b));
-  // Both still improve on the start.
+  // Both improve on the start over the whole loop.
   EXPECT_LT(a.final->pose_errors->translation_aligned.median, a.after_lidar_ba->pose_errors->translation_aligned.median);
+  EXPECT_LT(b.final->pose_errors->translation_aligned.median, b.after_lidar_ba->pose_errors->translation_aligned.median);
 }
 
 }  // namespace

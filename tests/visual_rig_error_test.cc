@@ -1,7 +1,9 @@
 // Visual BA against rig errors a front-end hands over (LiDAR poses and plane points at ground
-// truth, so only the camera side is wrong): a 2 deg / 5 cm error of lidar_from_cam and initial
-// camera poses taken 30 ms late on the trajectory. On this straight drive the common roll about
-// the travel direction is the weak direction the pose prior guards: it must not creep.
+// truth, so only the camera side is wrong): initial camera poses made with a 2 deg / 5 cm wrong
+// lidar_from_cam and taken 30 ms late on the trajectory, and a rig file whose extrinsic rotation
+// is 2 deg off too (its translation is right: the visual BA holds the extrinsic translation by
+// default, README, Visual BA). On this straight drive the common roll about the travel direction
+// is the weak direction the pose prior guards: it must not creep.
 
 #include <gtest/gtest.h>
 
@@ -25,22 +27,22 @@ double Median(std::vector<double> v) {
 
 TEST(VisualRigError, ExtrinsicErrorAndTimeOffsetAreAbsorbedAndRollDoesNotCreep) {
   testing::TempDir dir;
-  SimulatorOptions o;
-  o.frames = 16;
-  o.width = 320, o.height = 240;
-  o.pose_noise_m = 0.02, o.pose_noise_deg = 0.2;
-  o.lidar_drift_m = 0, o.lidar_drift_deg = 0;
+  SimulatorOptions o = testing::SmallStreet(3, 0.02, 0.2);
   o.extrinsic_error_m = 0.05, o.extrinsic_error_deg = 2.0;
   o.time_offset = 0.03;
-  o.exposure_min = 0.6, o.exposure_max = 1.4;
-  o.seed = 3;
-  const Dataset d = testing::SimulateAndLoadAllFrames(o, dir / "sim");
+  Dataset d = testing::SimulateAndLoadAllFrames(o, dir / "sim");
+  const std::vector<Rigid3d>& gt = d.ground_truth->world_from_cam;
+  std::vector<TimedPose> lidar_truth;
+  for (size_t j = 0; j < d.lidar_frames.size(); ++j) lidar_truth.push_back({d.lidar_frames[j].timestamp, d.ground_truth->world_from_lidar[j]});
+  const Rigid3d true_lidar_from_cam = InterpolatePose(lidar_truth, d.camera_frames[0].timestamp).Inverse() * gt[0];
+  ASSERT_GT(RotationDifferenceDeg(d.rig.lidar_from_cam.rotation, true_lidar_from_cam.rotation), 1.0);
+  ASSERT_GT(TranslationDifference(d.rig.lidar_from_cam, true_lidar_from_cam), 0.02);
+  d.rig.lidar_from_cam.translation = true_lidar_from_cam.translation;
   LidarStageOptions lo;
   lo.skip_ba = true;
   const LidarStageResult lidar = RunLidarStage(d, lo);
   const VisualStageResult r = RunVisualStage(d, lidar, VisualBAOptions());
   EXPECT_TRUE(r.ba.flagged_frames.empty());
-  const std::vector<Rigid3d>& gt = d.ground_truth->world_from_cam;
   std::vector<double> t_in, r_in, t_out, r_out, roll;
   for (size_t i = 0; i < gt.size(); ++i) {
     t_in.push_back(TranslationDifference(lidar.world_from_cam[i], gt[i]));
@@ -55,16 +57,13 @@ TEST(VisualRigError, ExtrinsicErrorAndTimeOffsetAreAbsorbedAndRollDoesNotCreep) 
   // The start is far off: the 30 ms lag alone is 15 cm along the road.
   EXPECT_GT(Median(t_in), 0.1);
   EXPECT_GT(Median(r_in), 1.0);
-  // Measured: 1.5-2.9 cm / 0.03-0.04 deg, relative poses within 2-3 mm, roll 0.02 deg (the
-  // raw translation bound is the common along-road offset discussed in the README).
-  EXPECT_LT(Median(t_out), 0.04);
+  // The bounds (1 cm / 0.1 deg); measured 0.22 cm / 0.03 deg, relative poses 1.8 mm, D
+  // rotation 2.01 deg of the 2 (seeds 4 and 5 of the same setting: 0.31 / 0.27 cm, 0.07 / 0.10 deg).
+  EXPECT_LT(Median(t_out), 0.01);
   EXPECT_LT(Median(r_out), 0.1);
   EXPECT_LT(ComputePoseErrors(r.world_from_cam, gt).translation_aligned.median, 0.01);
   EXPECT_LT(Median(roll), 0.05);
   // The shared prior correction found most of the extrinsic's rotation error.
-  std::vector<TimedPose> lidar_truth;
-  for (size_t j = 0; j < d.lidar_frames.size(); ++j) lidar_truth.push_back({d.lidar_frames[j].timestamp, d.ground_truth->world_from_lidar[j]});
-  const Rigid3d true_lidar_from_cam = InterpolatePose(lidar_truth, d.camera_frames[0].timestamp).Inverse() * gt[0];
   const Rigid3d true_correction = true_lidar_from_cam.Inverse() * d.rig.lidar_from_cam;
   EXPECT_LT(RotationDifferenceDeg(r.ba.prior_correction.rotation, true_correction.rotation), 0.5);
 }

@@ -9,7 +9,9 @@
 //     outlier_factor times the median rms dropped), with a common rotation left free as well;
 //   - per kind of block (plane facing the drive / ground / side; target ahead of or behind the
 //     reference; local or global point) their g and h;
-//   - the cost along the drive from -4 to +4 cm, and the blocks pushing hardest along it.
+//   - the cost along the drive from -4 to +4 cm, and the blocks pushing hardest along it;
+//   - with LVBA_PROBE_POSES=TUM_FILE (a solve's camera_poses.txt), each block's solver-weighted
+//     cost at the truth against at those poses, per kind, and the blocks preferring them most.
 
 #include <algorithm>
 #include <cmath>
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "dataset/dataset_loader.h"
+#include "geometry/timed_pose.h"
 #include "pipeline/lidar_stage.h"
 #include "pipeline/visual_stage.h"
 #include "visual/photometric_cost.h"
@@ -188,6 +191,47 @@ void Report(const Probe& p, const std::vector<Block>& blocks) {
   }
 }
 
+// Which blocks prefer another pose set (a solve's result) over the truth: the cost of each block
+// at both, summed per kind, and the blocks that gain most.
+void CompareWith(const Probe& p, const std::vector<Block>& blocks, const std::vector<TimedPose>& world_from_cam) {
+  Probe q = p;
+  for (size_t i = 0; i < q.truth.size(); ++i) q.truth[i] = world_from_cam.at(i).world_from_sensor.Inverse();
+  std::vector<double> rms;
+  for (const Block& b : blocks) rms.push_back(b.rms);
+  std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+  const double limit = p.options.outlier_factor * rms[rms.size() / 2];
+  auto weighted = [&](double sq, size_t n) {
+    const double s2 = p.options.loss_scale * p.options.loss_scale * n;
+    return sq <= s2 ? sq : 2 * std::sqrt(s2 * sq) - s2;
+  };
+  std::map<std::string, std::pair<double, int>> gain_by_kind;
+  std::vector<std::pair<double, const Block*>> gains;
+  double total = 0;
+  for (const Block& b : blocks) {
+    std::vector<double> r0, r1;
+    if (!Residuals(p, b, Eigen::Vector3d::Zero(), &r0) || !Residuals(q, b, Eigen::Vector3d::Zero(), &r1)) continue;
+    if (b.rms > limit) continue;  // the solver's outlier cut at the truth
+    double s0 = 0, s1 = 0;
+    for (double v : r0) s0 += v * v;
+    for (double v : r1) s1 += v * v;
+    s0 = weighted(s0, r0.size()), s1 = weighted(s1, r1.size());
+    auto& e = gain_by_kind[b.kind];
+    e.first += s0 - s1, e.second += 1;
+    gains.push_back({s0 - s1, &b});
+    total += s0 - s1;
+  }
+  std::printf("cost at the truth minus cost at the given poses (> 0: the block prefers the poses), total %.1f\n", total);
+  for (const auto& [kind, e] : gain_by_kind) std::printf("  %-22s %6d blocks  gain %10.1f\n", kind.c_str(), e.second, e.first);
+  std::sort(gains.begin(), gains.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (size_t i = 0; i < std::min<size_t>(25, gains.size()); ++i) {
+    const Block& b = *gains[i].second;
+    const Eigen::Vector2d px = p.frames.camera->ImgFromCam(p.truth[b.ref] * b.patch->point);
+    std::printf("  gain %8.1f %-20s ref %3u target %3u  %5.1f m  rms %5.2f  px (%.0f, %.0f)  p (%.2f %.2f %.2f) n (%.2f %.2f %.2f)\n",
+                gains[i].first, b.kind.c_str(), b.ref, b.target, b.distance, b.rms, px.x(), px.y(), b.patch->point.x(),
+                b.patch->point.y(), b.patch->point.z(), b.patch->normal.x(), b.patch->normal.y(), b.patch->normal.z());
+  }
+}
+
 int Main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr, "usage: common_mode_probe DATASET [LEVEL] [SUPPORT_RADIUS]  (a simulated dataset: needs gt/)\n");
@@ -216,7 +260,9 @@ int Main(int argc, char** argv) {
   p.axes[0] = (gt.world_from_cam[n - 1].translation - gt.world_from_cam[0].translation).normalized();
   p.axes[2] = Eigen::Vector3d::UnitZ();
   p.axes[1] = p.axes[2].cross(p.axes[0]).normalized();
-  Report(p, CollectBlocks(p, d));
+  const std::vector<Block> blocks = CollectBlocks(p, d);
+  Report(p, blocks);
+  if (const char* other = std::getenv("LVBA_PROBE_POSES")) CompareWith(p, blocks, ReadTumFile(other));
   return 0;
 }
 

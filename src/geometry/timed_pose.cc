@@ -63,16 +63,20 @@ size_t NearestPoseIndex(const std::vector<TimedPose>& sorted_poses, double times
 }
 
 Rigid3d InterpolatePose(const std::vector<TimedPose>& sorted_poses, double timestamp) {
+  if (sorted_poses.size() == 1) return sorted_poses.front().world_from_sensor;
   auto it = std::lower_bound(
       sorted_poses.begin(), sorted_poses.end(), timestamp,
       [](const TimedPose& pose, double t) { return pose.timestamp < t; });
-  if (it == sorted_poses.begin()) return sorted_poses.front().world_from_sensor;
-  if (it == sorted_poses.end()) return sorted_poses.back().world_from_sensor;
+  // Outside the covered interval the end segment's motion is continued: a camera frame a few ms
+  // after the last LiDAR frame is common (the camera fires inside the sweep), and holding the
+  // last pose there puts a moving camera centimetres behind (10 cm at 5 m/s, 20 ms).
+  it = std::clamp(it, sorted_poses.begin() + 1, sorted_poses.end() - 1);
   const TimedPose& b = *it;
   const TimedPose& a = *(it - 1);
   const double span = b.timestamp - a.timestamp;
   const double s = span > 0 ? (timestamp - a.timestamp) / span : 0.0;
-  return InterpolateRigid3d(a.world_from_sensor, b.world_from_sensor, s);
+  // At most one segment's length beyond the ends: farther out constant velocity is a guess.
+  return InterpolateRigid3d(a.world_from_sensor, b.world_from_sensor, std::clamp(s, -1.0, 2.0));
 }
 
 std::vector<TimedPose> ReadTumFileWithCount(const std::string& path, size_t expected, const std::string& of_what) {

@@ -36,7 +36,8 @@ void WriteTumFile(const std::string& path, const std::vector<TimedPose>& poses);
 size_t NearestPoseIndex(const std::vector<TimedPose>& sorted_poses, double timestamp);
 
 // world_from_sensor at `timestamp` by slerp/lerp between the two bracketing poses of a
-// time-sorted trajectory; clamps to the first/last pose outside the covered interval.
+// time-sorted trajectory. Outside the covered interval the first/last segment's motion is
+// continued (constant velocity) for up to that segment's duration, then held.
 Rigid3d InterpolatePose(const std::vector<TimedPose>& sorted_poses, double timestamp);
 
 }  // namespace lvba

@@ -1,6 +1,7 @@
 #include "visual/pose_prior.h"
 
 #include <ceres/autodiff_cost_function.h>
+#include <ceres/dynamic_autodiff_cost_function.h>
 
 #include <Eigen/Geometry>
 
@@ -62,7 +63,42 @@ struct CorrectionPrior {
   double sr_, st_;
 };
 
+// The saturated mean over frames of CorrectedPosePrior's centre difference. Parameter blocks
+// x_0..x_{n-1}, D.
+struct CommonOffsetPrior {
+  CommonOffsetPrior(std::vector<Rigid3d> priors, double st, double saturation)
+      : priors_(std::move(priors)), st_(st), saturation_(saturation) {}
+  template <typename T>
+  bool operator()(T const* const* blocks, T* r) const {
+    const size_t n = priors_.size();
+    const T* d = blocks[n];
+    const Eigen::Quaternion<T> q_d = Rotation(d);
+    Eigen::Matrix<T, 3, 1> sum = Eigen::Matrix<T, 3, 1>::Zero();
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Quaternion<T> q_prior = q_d * priors_[i].rotation.cast<T>();
+      const Eigen::Matrix<T, 3, 1> t_prior = q_d * priors_[i].translation.cast<T>() + Translation(d);
+      const Eigen::Matrix<T, 3, 1> c_x = -(Rotation(blocks[i]).conjugate() * Translation(blocks[i]));
+      const Eigen::Matrix<T, 3, 1> deviation = c_x + q_prior.conjugate() * t_prior;  // centre(x_i) - centre(D * P_i)
+      for (int k = 0; k < 3; ++k) sum[k] += T(saturation_) * tanh(deviation[k] / T(saturation_));
+    }
+    for (int k = 0; k < 3; ++k) r[k] = sum[k] / (T(double(n)) * T(st_));
+    return true;
+  }
+  std::vector<Rigid3d> priors_;
+  double st_, saturation_;
+};
+
 }  // namespace
+
+ceres::CostFunction* MakeCommonOffsetPriorCost(const std::vector<Rigid3d>& prior_cam_from_world, double sigma_m,
+                                               double saturation_m) {
+  // Stride 8: derivatives are propagated a pose and a bit of parameters at a time.
+  auto* cost = new ceres::DynamicAutoDiffCostFunction<CommonOffsetPrior, 8>(
+      new CommonOffsetPrior(prior_cam_from_world, sigma_m, saturation_m));
+  for (size_t i = 0; i <= prior_cam_from_world.size(); ++i) cost->AddParameterBlock(7);
+  cost->SetNumResiduals(3);
+  return cost;
+}
 
 ceres::CostFunction* MakeCorrectedPosePriorCost(const Rigid3d& prior_cam_from_world, double sigma_rad, double sigma_m) {
   return new ceres::AutoDiffCostFunction<CorrectedPosePrior, 6, 7, 7>(

@@ -11,6 +11,8 @@
 
 #include <ceres/cost_function.h>
 
+#include <vector>
+
 #include "geometry/rigid3.h"
 
 namespace lvba {
@@ -18,6 +20,16 @@ namespace lvba {
 // Residuals (6): 2 * vec(q_x * q_prior^-1) / sigma_rad, (centre(x) - centre(prior)) / sigma_m,
 // where prior = D * P. Parameter blocks: x (7), D (7).
 ceres::CostFunction* MakeCorrectedPosePriorCost(const Rigid3d& prior_cam_from_world, double sigma_rad, double sigma_m);
+
+// Residuals (3): the mean over the given frames of psi(centre(x_i) - centre(D * P_i)) / sigma_m,
+// psi = s tanh(./s) per world axis (s = saturation_m). Parameter blocks: x_0 .. x_{n-1} (7 each),
+// then D (7). It separates the two jobs: D moves the cameras as a whole (a wrong extrinsic), the
+// per-frame priors let them move relative to each other; without it a common shift of all
+// cameras costs only n / sigma_prior^2, which photometric biases outweigh (README, Visual BA).
+// psi saturates so that one frame far off (its observations lost) cannot pay for a common shift
+// of all the others by moving the other way; near zero it is the plain deviation.
+ceres::CostFunction* MakeCommonOffsetPriorCost(const std::vector<Rigid3d>& prior_cam_from_world, double sigma_m,
+                                               double saturation_m);
 
 // Residuals (6) of D against identity: rotation vector / sigma_rad, translation / sigma_m.
 ceres::CostFunction* MakeCorrectionPriorCost(double sigma_rad, double sigma_m);

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <numeric>
@@ -21,6 +22,36 @@ ceres::LossFunction* MakeLoss(const VisualBAOptions& o, int residuals) {
   if (o.loss == "huber") return new ceres::HuberLoss(s);
   if (o.loss == "cauchy") return new ceres::CauchyLoss(s);
   return nullptr;
+}
+
+// MakeCommonOffsetPriorCost over each run of common_offset_window consecutive free images.
+void AddCommonOffsetPriors(const VisualBAOptions& options, const VisualBAConfig& config,
+                           const std::vector<Rigid3d>& priors, std::vector<std::array<double, 7>>& poses,
+                           double* correction, ceres::Problem* problem) {
+  if (!problem->HasParameterBlock(correction)) return;
+  std::vector<image_t> free;  // config.images is ordered by id, i.e. by time
+  for (image_t id : config.images) {
+    if (problem->HasParameterBlock(poses[id].data()) && !config.constant_poses.count(id)) free.push_back(id);
+  }
+  const size_t window = options.common_offset_window > 0 ? size_t(options.common_offset_window) : free.size();
+  for (size_t begin = 0; begin < free.size(); begin += window) {
+    // A short last run joins the one before it rather than standing on a few frames.
+    size_t end = std::min(free.size(), begin + window);
+    if (free.size() - end < window / 2) end = free.size();
+    std::vector<Rigid3d> run_priors;
+    std::vector<double*> blocks;
+    for (size_t k = begin; k < end; ++k) {
+      run_priors.push_back(priors[free[k]]);
+      blocks.push_back(poses[free[k]].data());
+    }
+    blocks.push_back(correction);
+    // Saturating at twice the per-frame prior sigma: a frame that far off is not part of the
+    // common offset (pose_prior.h).
+    problem->AddResidualBlock(
+        MakeCommonOffsetPriorCost(run_priors, options.common_offset_prior_m, 2.0 * options.prior_translation_m), nullptr,
+        blocks);
+    if (end == free.size()) break;
+  }
 }
 
 }  // namespace
@@ -98,6 +129,7 @@ AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int 
       problem.SetParameterBlockConstant(correction.data());
     }
   }
+  AddCommonOffsetPriors(options_, config_, priors, poses, correction.data(), &problem);
   if (blocks.empty()) return report;
   ceres::Solver::Options solver;
   solver.minimizer_type = ceres::TRUST_REGION;

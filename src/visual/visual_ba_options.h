@@ -36,13 +36,21 @@ struct VisualBAOptions {
   // keeps the nearly unobservable directions (a common roll on a straight drive) from creeping.
   double prior_rotation_deg = 0.2;
   double prior_translation_m = 0.02;
-  // One rigid correction shared by all priors (pose_prior.h) absorbs an error of lidar_from_cam;
-  // its own prior is the extrinsic's calibration uncertainty. Rotation errors of a degree are
-  // common and photometrically well observed; a common camera translation along the road is
-  // nearly unobservable photometrically (README, Visual BA), so translation stays tight.
+  // One rigid correction D shared by all priors (pose_prior.h) absorbs an error of
+  // lidar_from_cam; its own prior is the extrinsic's calibration uncertainty. Rotation errors of
+  // a degree are common and photometrically well observed. The translation is held by default:
+  // measured on five simulated streets, the photometric optimum of a common camera shift against
+  // the LiDAR map sits 1-14 cm from the truth (blur and patch-edge biases, README, Visual BA), so
+  // it is no evidence to move a calibrated extrinsic by. Raise it to refine the translation.
   bool estimate_extrinsic_correction = true;
   double extrinsic_prior_deg = 3.0;
-  double extrinsic_prior_m = 0.01;
+  double extrinsic_prior_m = 0.0002;
+  // The per-frame deviations from the corrected priors D * P_i are kept zero-mean over each run
+  // of `common_offset_window` consecutive frames (0: all frames), to this sigma: the cameras as a
+  // whole follow D and the LiDAR map, and the per-frame priors only let them move relative to
+  // each other (and to the LiDAR trajectory's local errors).
+  double common_offset_prior_m = 0.0002;
+  int common_offset_window = 10;
   // Guards: a frame moving farther than this, or keeping fewer residual blocks, keeps its input.
   double max_pose_change_m = 0.5, max_pose_change_deg = 5.0;
   int min_residuals_per_frame = 10;
