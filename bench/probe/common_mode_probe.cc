@@ -114,6 +114,20 @@ std::vector<Block> CollectBlocks(const Probe& p, const Dataset& d) {
   return blocks;
 }
 
+// The solver's outlier limit at the truth: outlier_factor times the median block rms.
+double OutlierLimit(const Probe& p, const std::vector<Block>& blocks) {
+  std::vector<double> rms;
+  for (const Block& b : blocks) rms.push_back(b.rms);
+  std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+  return p.options.outlier_factor * rms[rms.size() / 2];
+}
+
+// The solver's Huber loss of a block's squared norm `sq` over `n` residuals.
+double HuberCost(const Probe& p, double sq, size_t n) {
+  const double s2 = p.options.loss_scale * p.options.loss_scale * n;
+  return sq <= s2 ? sq : 2 * std::sqrt(s2 * sq) - s2;
+}
+
 // The solver's weights: Huber on each patch's squared norm (loss_scale sigmas per residual), zero
 // above the outlier limit.
 double SolverWeight(const Probe& p, const Block& b, double limit) {
@@ -132,10 +146,7 @@ void Report(const Probe& p, const std::vector<Block>& blocks) {
     std::printf("  %-5s: information %8.2f per cm^2, implied common shift %7.2f cm\n", names[k], h(k, k) * 1e-4,
                 -100 * g[k] / h(k, k));
   }
-  std::vector<double> rms;
-  for (const Block& b : blocks) rms.push_back(b.rms);
-  std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
-  const double limit = p.options.outlier_factor * rms[rms.size() / 2];
+  const double limit = OutlierLimit(p, blocks);
   Vector6d gw = Vector6d::Zero();
   Matrix6d hw = Matrix6d::Zero();
   for (const Block& b : blocks) {
@@ -173,9 +184,8 @@ void Report(const Probe& p, const std::vector<Block>& blocks) {
       if (!Residuals(p, b, 1e-3 * step_mm * p.axes[0], &r)) continue;
       double sq = 0;
       for (double v : r) sq += v * v;
-      const double s2 = p.options.loss_scale * p.options.loss_scale * r.size();
       plain += sq;
-      if (b.rms <= limit) weighted += sq <= s2 ? sq : 2 * std::sqrt(s2 * sq) - s2;
+      if (b.rms <= limit) weighted += HuberCost(p, sq, r.size());
     }
     std::printf("  %+5.1f cm: plain %12.1f  as weighted by the solver %12.1f\n", 0.1 * step_mm, plain, weighted);
   }
@@ -196,25 +206,18 @@ void Report(const Probe& p, const std::vector<Block>& blocks) {
 void CompareWith(const Probe& p, const std::vector<Block>& blocks, const std::vector<TimedPose>& world_from_cam) {
   Probe q = p;
   for (size_t i = 0; i < q.truth.size(); ++i) q.truth[i] = world_from_cam.at(i).world_from_sensor.Inverse();
-  std::vector<double> rms;
-  for (const Block& b : blocks) rms.push_back(b.rms);
-  std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
-  const double limit = p.options.outlier_factor * rms[rms.size() / 2];
-  auto weighted = [&](double sq, size_t n) {
-    const double s2 = p.options.loss_scale * p.options.loss_scale * n;
-    return sq <= s2 ? sq : 2 * std::sqrt(s2 * sq) - s2;
-  };
+  const double limit = OutlierLimit(p, blocks);
   std::map<std::string, std::pair<double, int>> gain_by_kind;
   std::vector<std::pair<double, const Block*>> gains;
   double total = 0;
   for (const Block& b : blocks) {
+    if (b.rms > limit) continue;  // the solver's outlier cut at the truth
     std::vector<double> r0, r1;
     if (!Residuals(p, b, Eigen::Vector3d::Zero(), &r0) || !Residuals(q, b, Eigen::Vector3d::Zero(), &r1)) continue;
-    if (b.rms > limit) continue;  // the solver's outlier cut at the truth
     double s0 = 0, s1 = 0;
     for (double v : r0) s0 += v * v;
     for (double v : r1) s1 += v * v;
-    s0 = weighted(s0, r0.size()), s1 = weighted(s1, r1.size());
+    s0 = HuberCost(p, s0, r0.size()), s1 = HuberCost(p, s1, r1.size());
     auto& e = gain_by_kind[b.kind];
     e.first += s0 - s1, e.second += 1;
     gains.push_back({s0 - s1, &b});

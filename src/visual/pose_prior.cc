@@ -26,22 +26,27 @@ Eigen::Matrix<T, 3, 1> SmallRotationVector(const Eigen::Quaternion<T>& q) {
   return T(2) * sign * q.vec();
 }
 
+// centre(x) - centre(D * P) (centres -R^T t), from the pose blocks x and D and the prior P.
+template <typename T>
+Eigen::Matrix<T, 3, 1> CentreDeviation(const T* x, const T* d, const Rigid3d& prior) {
+  const Eigen::Quaternion<T> q_d = Rotation(d);
+  const Eigen::Quaternion<T> q_prior = q_d * prior.rotation.cast<T>();
+  const Eigen::Matrix<T, 3, 1> t_prior = q_d * prior.translation.cast<T>() + Translation(d);
+  return -(Rotation(x).conjugate() * Translation(x)) + q_prior.conjugate() * t_prior;
+}
+
 // Autodiff: a few hundred residuals per problem, not the hot path.
 struct CorrectedPosePrior {
   CorrectedPosePrior(const Rigid3d& prior, double sr, double st) : prior_(prior), sr_(sr), st_(st) {}
   template <typename T>
   bool operator()(const T* x, const T* d, T* r) const {
-    const Eigen::Quaternion<T> q_x = Rotation(x), q_d = Rotation(d);
-    const Eigen::Quaternion<T> q_p = prior_.rotation.cast<T>();
-    const Eigen::Quaternion<T> q_prior = q_d * q_p;
-    const Eigen::Matrix<T, 3, 1> t_prior = q_d * prior_.translation.cast<T>() + Translation(d);
-    const Eigen::Matrix<T, 3, 1> rot = SmallRotationVector(q_x * q_prior.conjugate());
-    // Camera centres (-R^T t), so the translation residual does not mix in the rotation error.
-    const Eigen::Matrix<T, 3, 1> c_x = -(q_x.conjugate() * Translation(x));
-    const Eigen::Matrix<T, 3, 1> c_prior = -(q_prior.conjugate() * t_prior);
+    const Eigen::Quaternion<T> q_prior = Rotation(d) * prior_.rotation.cast<T>();
+    const Eigen::Matrix<T, 3, 1> rot = SmallRotationVector(Rotation(x) * q_prior.conjugate());
+    // Camera centres, so the translation residual does not mix in the rotation error.
+    const Eigen::Matrix<T, 3, 1> deviation = CentreDeviation(x, d, prior_);
     for (int k = 0; k < 3; ++k) {
       r[k] = rot[k] / T(sr_);
-      r[3 + k] = (c_x[k] - c_prior[k]) / T(st_);
+      r[3 + k] = deviation[k] / T(st_);
     }
     return true;
   }
@@ -71,14 +76,9 @@ struct CommonOffsetPrior {
   template <typename T>
   bool operator()(T const* const* blocks, T* r) const {
     const size_t n = priors_.size();
-    const T* d = blocks[n];
-    const Eigen::Quaternion<T> q_d = Rotation(d);
     Eigen::Matrix<T, 3, 1> sum = Eigen::Matrix<T, 3, 1>::Zero();
     for (size_t i = 0; i < n; ++i) {
-      const Eigen::Quaternion<T> q_prior = q_d * priors_[i].rotation.cast<T>();
-      const Eigen::Matrix<T, 3, 1> t_prior = q_d * priors_[i].translation.cast<T>() + Translation(d);
-      const Eigen::Matrix<T, 3, 1> c_x = -(Rotation(blocks[i]).conjugate() * Translation(blocks[i]));
-      const Eigen::Matrix<T, 3, 1> deviation = c_x + q_prior.conjugate() * t_prior;  // centre(x_i) - centre(D * P_i)
+      const Eigen::Matrix<T, 3, 1> deviation = CentreDeviation(blocks[i], blocks[n], priors_[i]);
       for (int k = 0; k < 3; ++k) sum[k] += T(saturation_) * tanh(deviation[k] / T(saturation_));
     }
     for (int k = 0; k < 3; ++k) r[k] = sum[k] / (T(double(n)) * T(st_));
