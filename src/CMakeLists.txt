@@ -7,6 +7,7 @@ add_library(lvba_core
   util/file_list.cc
   util/progress.cc
   util/atomic_directory.cc
+  util/output_folder.cc
   util/peak_memory.cc
   util/run_log.cc
   util/process_pool.cc
@@ -18,7 +19,7 @@ add_library(lvba_core
   image/image.cc
 )
 target_include_directories(lvba_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lvba_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(lvba_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json)
 
 # Images (OpenCV stays inside image_io.cc).
 add_library(lvba_image image/image_io.cc)
@@ -64,6 +65,7 @@ target_sources(lvba_image PRIVATE image/image_pyramid.cc image/gaussian_blur.cc 
 
 # Stage 2: photometric visual BA (scene points, visibility, cost, adjuster, coarse to fine).
 add_library(lvba_visual
+  visual/direct_solver.cc
   visual/photometric_cost.cc
   visual/plane_support.cc
   visual/pose_manifold.cc
@@ -104,6 +106,7 @@ target_link_libraries(lvba_interop PUBLIC lvba_core lvba_dataset PRIVATE lvba_li
 add_library(lvba_cli
   cli/commands.cc
   cli/dataset_args.cc
+  cli/output_args.cc
   cli/interop_commands.cc
   cli/model_commands.cc
   cli/run_commands.cc

@@ -126,6 +126,36 @@ TEST(PhotometricCost, TangentJacobiansMatchNumericDifferences) {
   }
 }
 
+// The direct solver's terms are exactly J^T J and J^T r of the tangent Jacobian checked above.
+TEST(PhotometricCost, NormalEquationsAreThoseOfTheTangentJacobian) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 3; ++trial) {
+    PatchSetup s = MakePatchSetup(&rng);
+    PhotometricCost cost(&s.patch, &s.target, &s.camera, 1, 2.0);
+    double ref[7], tgt[7], er = 0.9, et = 1.2;
+    PoseToBlock(s.ref, ref);
+    PoseToBlock(s.tgt, tgt);
+    const double* params[4] = {ref, tgt, &er, &et};
+    const int n = cost.num_residuals();
+    Eigen::VectorXd r(n), d_er, d_et;
+    Eigen::MatrixXd d_ref, d_tgt;
+    ASSERT_TRUE(cost.EvaluateTangent(params, r.data(), &d_ref, &d_tgt, &d_er, &d_et));
+    Eigen::MatrixXd j(n, 14);
+    j << d_ref, d_tgt, d_er, d_et;
+    PhotometricCost::Matrix14 jtj;
+    PhotometricCost::Vector14 jtr;
+    double squared_norm = 0;
+    ASSERT_TRUE(cost.NormalEquations(params, &jtj, &jtr, &squared_norm));
+    const Eigen::MatrixXd expected = j.transpose() * j;
+    const Eigen::MatrixXd full = jtj.selfadjointView<Eigen::Upper>();
+    EXPECT_LT((full - expected).norm(), 1e-9 * expected.norm()) << trial;
+    EXPECT_LT((jtr - j.transpose() * r).norm(), 1e-9 * (1 + jtr.norm())) << trial;
+    EXPECT_NEAR(squared_norm, r.squaredNorm(), 1e-9 * r.squaredNorm());
+    et = 100;  // out of the exposure range: refused, as Evaluate() refuses it
+    EXPECT_FALSE(cost.NormalEquations(params, &jtj, &jtr, &squared_norm));
+  }
+}
+
 TEST(PhotometricCost, HomographyIsIdentityForOneFrameAndMatchesPointProjection) {
   std::mt19937 rng(8);
   PatchSetup s = MakePatchSetup(&rng);

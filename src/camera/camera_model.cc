@@ -105,6 +105,13 @@ Eigen::Vector2d CameraModelImgFromCam(CameraModelId model, const std::vector<dou
   const OpenCVParams c = ToOpenCVParams(model, params);
   const double inv_z = 1.0 / point_in_cam.z();
   const Eigen::Vector2d uv(point_in_cam.x() * inv_z, point_in_cam.y() * inv_z);
+  if (model == CameraModelId::kPinhole || model == CameraModelId::kSimplePinhole) {
+    // No distortion: the photometric BA's hot path projects millions of patch pixels this way.
+    if (jacobian != nullptr) {
+      *jacobian << c.fx * inv_z, 0, -c.fx * uv.x() * inv_z, 0, c.fy * inv_z, -c.fy * uv.y() * inv_z;
+    }
+    return Eigen::Vector2d(c.fx * uv.x() + c.cx, c.fy * uv.y() + c.cy);
+  }
   Eigen::Matrix2d d_distorted;
   const Eigen::Vector2d distorted = Distort(c, uv, jacobian ? &d_distorted : nullptr);
   if (jacobian != nullptr) {

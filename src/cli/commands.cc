@@ -11,6 +11,7 @@
 #include "cli/dataset_args.h"
 #include "cli/interop_commands.h"
 #include "cli/model_commands.h"
+#include "cli/output_args.h"
 #include "cli/run_commands.h"
 #include "colmap_io/model_io.h"
 #include "dataset/dataset_loader.h"
@@ -42,19 +43,22 @@ void AddConvertModel(CLI::App* app) {
       "or both");
   struct Options {
     std::string input, output, type = "BOTH";
+    bool overwrite = false;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--input", opt->input, "model folder to read")->required();
-  cmd->add_option("--output", opt->output, "model folder to write (created if missing)")
-      ->required();
+  cmd->add_option("--output", opt->output, "model folder to write (replaced atomically)")->required();
+  AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->add_option("--output-type", opt->type, "BIN, TXT or BOTH")
       ->check(CLI::IsMember({"BIN", "TXT", "BOTH"}))
       ->capture_default_str();
   cmd->callback([opt] {
+    AtomicDirectory out(opt->output, {"convert-model", opt->overwrite, {opt->input}});
     const Reconstruction reconstruction = ReadModel(opt->input);
     const std::map<std::string, ModelFormat> formats = {
         {"BIN", ModelFormat::kBinary}, {"TXT", ModelFormat::kText}, {"BOTH", ModelFormat::kBoth}};
-    WriteModel(opt->output, reconstruction, formats.at(opt->type));
+    WriteModel(out.path(), reconstruction, formats.at(opt->type));
+    out.Commit();
     std::cout << "convert-model: " << reconstruction.Cameras().size() << " cameras, "
               << reconstruction.Images().size() << " images, "
               << reconstruction.Points3D().size() << " points -> " << opt->output << "\n";
@@ -78,6 +82,7 @@ void AddSimulate(CLI::App* app) {
   struct Options {
     SimulatorOptions sim;
     std::string out, pose_noise, lidar_drift, extrinsic_error, exposure_range;
+    bool overwrite = false;
   };
   auto opt = std::make_shared<Options>();
   SimulatorOptions& s = opt->sim;
@@ -87,6 +92,7 @@ void AddSimulate(CLI::App* app) {
   opt->extrinsic_error = pair_text(s.extrinsic_error_m, s.extrinsic_error_deg);
   opt->exposure_range = pair_text(s.exposure_min, s.exposure_max);
   cmd->add_option("--out", opt->out, "output folder (replaced atomically)")->required();
+  AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->add_option("--frames", s.frames, "number of LiDAR and camera frames (10 Hz)")->capture_default_str();
   cmd->add_option("--seed", s.seed, "random seed (same seed, same files)")->capture_default_str();
   cmd->add_option("--width", s.width, "image width")->capture_default_str();
@@ -112,7 +118,7 @@ void AddSimulate(CLI::App* app) {
     std::tie(s.lidar_drift_m, s.lidar_drift_deg) = ParsePair(opt->lidar_drift, "--lidar-drift");
     std::tie(s.extrinsic_error_m, s.extrinsic_error_deg) = ParsePair(opt->extrinsic_error, "--extrinsic-error");
     std::tie(s.exposure_min, s.exposure_max) = ParsePair(opt->exposure_range, "--exposure-range");
-    const SimulationSummary summary = Simulate(s, opt->out);
+    const SimulationSummary summary = Simulate(s, opt->out, opt->overwrite);
     std::cout << "simulate: " << summary.images << " images, " << summary.lidar_points << " LiDAR points -> "
               << opt->out << "\n";
   });
@@ -148,6 +154,7 @@ void AddEval(CLI::App* app) {
   struct Options {
     DatasetArgs data;
     std::string model, exposures, lidar_poses, camera_poses, out, dump;
+    bool overwrite = false;
     EvaluationOptions eval;
   };
   auto opt = std::make_shared<Options>();
@@ -156,13 +163,16 @@ void AddEval(CLI::App* app) {
   cmd->add_option("--exposures", opt->exposures, "'name eps' file of relative exposures (default: model's, else 1)");
   cmd->add_option("--lidar-poses", opt->lidar_poses, "TUM world_from_lidar poses placing the scans (default: dataset's)");
   cmd->add_option("--camera-poses", opt->camera_poses, "TUM world_from_cam poses to judge (camera-clock timestamps)");
-  cmd->add_option("--out", opt->out, "output folder for report.json")->required();
+  cmd->add_option("--out", opt->out, "output folder for report.json (replaced atomically)")->required();
+  AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->add_option("--dump", opt->dump, "folder for comparison PNGs, psnr_per_frame.svg and map_rgb.ply");
   cmd->add_option("--voxel-size", opt->eval.map.voxel_size, "radiance map voxel size (m)")->capture_default_str();
   cmd->add_option("--max-splat", opt->eval.render.max_splat_half_size, "largest splat half-size (pixels)")
       ->capture_default_str();
   cmd->callback([opt] {
     const Dataset dataset = LoadFromArgs(&opt->data);
+    AtomicDirectory out(opt->out, {"eval", opt->overwrite,
+                                   InputsOf(dataset, {opt->model, opt->exposures, opt->lidar_poses, opt->camera_poses})});
     EvaluationInput input = InputFromDataset(dataset);
     if (!opt->model.empty()) ApplyModel(ReadModel(opt->model), opt->model, &input);
     if (!opt->exposures.empty()) ApplyExposures(ReadExposuresFile(opt->exposures), opt->exposures, &input);
@@ -170,9 +180,18 @@ void AddEval(CLI::App* app) {
     if (!opt->camera_poses.empty()) ApplyCameraPoses(opt->camera_poses, &input);
     opt->eval.render.voxel_size = opt->eval.map.voxel_size;
     opt->eval.dump_dir = opt->dump;
+    // A dump folder inside OUT is written into the folder being built, so that the swap keeps it.
+    if (!opt->dump.empty()) {
+      const std::filesystem::path dump_in_out =
+          std::filesystem::absolute(opt->dump).lexically_normal().lexically_relative(
+              std::filesystem::absolute(opt->out).lexically_normal());
+      if (!dump_in_out.empty() && *dump_in_out.begin() != "..") {
+        opt->eval.dump_dir = out.path() + "/" + dump_in_out.string();
+      }
+    }
     const EvaluationResult result = Evaluate(input, opt->eval);
-    std::filesystem::create_directories(opt->out);
-    WriteEvaluationReport(opt->out + "/report.json", result);
+    WriteEvaluationReport(out.path() + "/report.json", result);
+    out.Commit();
     std::printf("eval: %zu images, PSNR %.3f dB, SSIM %.4f, coverage %.3f, %zu map points -> %s/report.json\n",
                 result.images.size(), result.psnr, result.ssim, result.coverage, result.map_points, opt->out.c_str());
     if (result.pose_errors) {
@@ -203,19 +222,21 @@ void AddLidarBA(CLI::App* app) {
   struct Options {
     DatasetArgs data;
     std::string out;
+    bool overwrite = false;
     LidarStageOptions stage;
   };
   auto opt = std::make_shared<Options>();
   AddDatasetOptions(cmd, &opt->data);
   cmd->add_option("--out", opt->out, "output folder (replaced atomically)")->required();
+  AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->add_option("--root-voxel", opt->stage.ba.voxels.root_voxel_size, "root voxel size (m) of the final iterations")
       ->capture_default_str();
   cmd->callback([opt] {
     const Dataset dataset = LoadFromArgs(&opt->data);
+    AtomicDirectory out(opt->out, {"lidar-ba", opt->overwrite, InputsOf(dataset)});
     std::vector<double>& sizes = opt->stage.ba.root_voxel_sizes;
     for (double& s : sizes) s = std::max(s, opt->stage.ba.voxels.root_voxel_size);
     const LidarStageResult r = RunLidarStage(dataset, opt->stage);
-    AtomicDirectory out(opt->out);
     WritePoseFiles(out.path(), dataset, r.world_from_lidar, r.world_from_cam);
     WritePlanePointsPly(out.path() + "/plane_points.ply", r.plane_points);
     nlohmann::json report = {{"lidar_ba",
@@ -266,6 +287,9 @@ int RunCommandLine(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  } catch (const OutputFolderError& e) {
+    std::cerr << "lvba: error: " << e.what() << "\n";
+    return 2;
   } catch (const Error& e) {
     std::cerr << "lvba: error: " << e.what() << "\n";
     return 1;

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "cli/dataset_args.h"
+#include "cli/output_args.h"
 #include "colmap_io/database.h"
 #include "colmap_io/model_io.h"
 #include "util/atomic_directory.h"
@@ -24,13 +25,16 @@ void AddModelFromPoses(CLI::App* app) {
   struct Options {
     DatasetArgs data;
     std::string database, out;
+    bool overwrite = false;
   };
   auto opt = std::make_shared<Options>();
   AddDatasetOptions(cmd, &opt->data);
   cmd->add_option("--database", opt->database, "take image and camera ids from this COLMAP database (by image name)");
   cmd->add_option("--out", opt->out, "sparse model folder (replaced atomically)")->required();
+  AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->callback([opt] {
     const Dataset d = LoadFromArgs(&opt->data);
+    AtomicDirectory out(opt->out, {"model-from-poses", opt->overwrite, InputsOf(d, {opt->database})});
     std::map<std::string, std::pair<image_t, camera_t>> ids;
     if (!opt->database.empty()) {
       const Database db = Database::Open(opt->database);
@@ -57,7 +61,6 @@ void AddModelFromPoses(CLI::App* app) {
       }
       model.AddImage(image);
     }
-    AtomicDirectory out(opt->out);
     WriteModel(out.path(), model, ModelFormat::kBoth);
     out.Commit();
     std::printf("model-from-poses: %zu images -> %s\n", model.Images().size(), opt->out.c_str());
@@ -71,13 +74,16 @@ void AddAlignModel(CLI::App* app) {
   struct Options {
     DatasetArgs data;
     std::string model, out;
+    bool overwrite = false;
   };
   auto opt = std::make_shared<Options>();
   AddDatasetOptions(cmd, &opt->data);
   cmd->add_option("--model", opt->model, "sparse model folder to align")->required();
   cmd->add_option("--out", opt->out, "aligned model folder (replaced atomically)")->required();
+  AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->callback([opt] {
     const Dataset d = LoadFromArgs(&opt->data);
+    AtomicDirectory out(opt->out, {"align-model", opt->overwrite, InputsOf(d, {opt->model})});
     Reconstruction model = ReadModel(opt->model);
     std::vector<Eigen::Vector3d> src, dst;
     for (const CameraFrame& f : d.camera_frames) {
@@ -103,7 +109,6 @@ void AddAlignModel(CLI::App* app) {
     for (const auto& [id, point] : model.Points3D()) {
       model.GetPoint3D(id).xyz = scale * rotation * point.xyz + translation;
     }
-    AtomicDirectory out(opt->out);
     WriteModel(out.path(), model, ModelFormat::kBoth);
     out.Commit();
     std::printf("align-model: %zu images matched, scale %.6f -> %s\n", src.size(), scale, opt->out.c_str());

@@ -11,10 +11,12 @@
 
 #include "cli/commands.h"
 #include "cli/dataset_args.h"
+#include "cli/output_args.h"
 #include "pipeline/chunked_run.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_config.h"
 #include "simulator/simulator.h"
+#include "util/atomic_directory.h"
 #include "util/error.h"
 #include "util/progress.h"
 
@@ -162,6 +164,7 @@ void AddRun(CLI::App* app) {
     DatasetArgs data;
     RunSwitches switches;
     std::string out;
+    bool overwrite = false;
     ChunkedRunOptions chunked;
     int chunk = 0;
   };
@@ -169,6 +172,7 @@ void AddRun(CLI::App* app) {
   AddDatasetOptions(cmd, &opt->data);
   AddRunSwitches(cmd, &opt->switches);
   cmd->add_option("--out", opt->out, "output folder (replaced atomically on success)")->required();
+  AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->add_option("--chunk", opt->chunk,
                   "long recordings: solve overlapping chunks of this many camera frames as separate processes, then "
                   "merge (0: one problem)")
@@ -179,7 +183,8 @@ void AddRun(CLI::App* app) {
       ->capture_default_str();
   cmd->callback([opt] {
     const RunOptions options = OptionsFrom(opt->switches);
-    const Dataset dataset = LoadFromArgs(&opt->data);
+    Dataset dataset = LoadFromArgs(&opt->data);
+    if (!opt->switches.config.empty()) dataset.outside_files.push_back(opt->switches.config);
     const nlohmann::json inputs = {{"dataset", std::filesystem::absolute(opt->data.dir).string()},
                                    {"format", dataset.format},
                                    {"frames", opt->data.frames},
@@ -192,9 +197,9 @@ void AddRun(CLI::App* app) {
       chunked.plan.chunk_frames = opt->chunk;
       chunked.child_args = ChildArgs(opt->switches, opt->data);
       chunked.threads_per_job = std::max(1, omp_get_max_threads() / std::max(1, chunked.jobs));
-      r = RunChunkedPipeline(dataset, options, chunked, opt->out, inputs.dump());
+      r = RunChunkedPipeline(dataset, options, chunked, opt->out, inputs.dump(), opt->overwrite);
     } else {
-      r = RunPipeline(dataset, options, opt->out, inputs.dump());
+      r = RunPipeline(dataset, options, opt->out, inputs.dump(), opt->overwrite);
     }
     PrintRunSummary(r, opt->out);
   });
@@ -207,6 +212,7 @@ void AddDemo(CLI::App* app) {
   struct Options {
     RunSwitches switches;
     std::string out = "demo_out";
+    bool overwrite = false;
     SimulatorOptions sim;
   };
   auto opt = std::make_shared<Options>();
@@ -219,22 +225,31 @@ void AddDemo(CLI::App* app) {
   s.lidar_drift_m = 0.01, s.lidar_drift_deg = 0.05;
   s.exposure_min = 0.7, s.exposure_max = 1.3;
   AddRunSwitches(cmd, &opt->switches);
-  cmd->add_option("--out", opt->out, "output folder; the simulated recording goes to OUT/dataset")->capture_default_str();
+  cmd->add_option("--out", opt->out, "output folder; the simulated recording goes to OUT/dataset, the run to OUT/run")
+      ->capture_default_str();
+  AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->add_option("--frames", s.frames, "simulated frames")->capture_default_str();
   cmd->add_option("--seed", s.seed, "simulator seed")->capture_default_str();
   cmd->callback([opt] {
     const RunOptions options = OptionsFrom(opt->switches);
     const std::string dataset_dir = opt->out + "/dataset";
+    // OUT holds two atomic outputs of their own (the recording and the run), so it is checked
+    // and marked here, once, rather than swapped.
+    std::vector<std::string> inputs;
+    if (!opt->switches.config.empty()) inputs.push_back(opt->switches.config);
+    CheckOutputFolder(opt->out, {"demo", opt->overwrite, inputs});
     std::filesystem::create_directories(opt->out);
-    Simulate(opt->sim, dataset_dir);
+    WriteOutputMarker(opt->out, "demo");
+    Simulate(opt->sim, dataset_dir, opt->overwrite);
     DatasetLoadOptions load;
     load.select_keyframes = false;
-    const Dataset dataset = LoadDataset(dataset_dir, load);
-    const nlohmann::json inputs = {{"dataset", std::filesystem::absolute(dataset_dir).string()},
-                                   {"format", dataset.format},
-                                   {"simulated", true},
-                                   {"config", opt->switches.config}};
-    const RunResult r = RunPipeline(dataset, options, opt->out + "/run", inputs.dump());
+    Dataset dataset = LoadDataset(dataset_dir, load);
+    dataset.outside_files = inputs;
+    const nlohmann::json description = {{"dataset", std::filesystem::absolute(dataset_dir).string()},
+                                        {"format", dataset.format},
+                                        {"simulated", true},
+                                        {"config", opt->switches.config}};
+    const RunResult r = RunPipeline(dataset, options, opt->out + "/run", description.dump(), opt->overwrite);
     std::printf("demo: %zu simulated frames (%dx%d), ground truth in %s/gt\n", dataset.camera_frames.size(),
                 opt->sim.width, opt->sim.height, dataset_dir.c_str());
     PrintRunSummary(r, opt->out + "/run");
@@ -249,17 +264,21 @@ void AddChunkPlan(CLI::App* app) {
     DatasetArgs data;
     ChunkPlanOptions plan;
     std::string out;
+    bool overwrite = false;
   };
   auto opt = std::make_shared<Options>();
   AddDatasetOptions(cmd, &opt->data);
   cmd->add_option("--chunk", opt->plan.chunk_frames, "camera frames per chunk")->capture_default_str();
   cmd->add_option("--overlap", opt->plan.overlap_frames, "frames shared by consecutive chunks")->capture_default_str();
-  cmd->add_option("--out", opt->out, "plan folder")->required();
+  cmd->add_option("--out", opt->out, "plan folder (replaced atomically; the chunk runs go inside it)")->required();
+  AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->callback([opt] {
     opt->data.load.validate_images = false;  // the chunk jobs check their own images
     const Dataset dataset = LoadFromArgs(&opt->data);
+    AtomicDirectory out(opt->out, {"chunk-plan", opt->overwrite, InputsOf(dataset)});
     const ChunkPlan plan = PlanChunks(dataset, opt->plan);
-    WriteChunkPlan(opt->out, plan);
+    WriteChunkPlan(out.path(), plan);
+    out.Commit();
     std::printf("chunk-plan: %zu chunks over %zu camera frames -> %s/chunk_*.images\n", plan.chunks.size(),
                 dataset.camera_frames.size(), opt->out.c_str());
     std::printf("each: lvba run --dataset %s --format %s --images %s/chunk_NNN.images --no-keyframes --out "
@@ -276,12 +295,14 @@ void AddMergeChunks(CLI::App* app) {
     RunSwitches switches;
     std::string plan, out, initial_poses;
     std::vector<std::string> runs;
+    bool overwrite = false;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--plan", opt->plan, "plan folder (plan.json)")->required();
   cmd->add_option("--runs", opt->runs, "run output of each chunk, in order (default: PLAN/run_NNN)");
   cmd->add_option("--initial-poses", opt->initial_poses, "kitti_odometry: as given to the chunk runs");
   cmd->add_option("--out", opt->out, "output folder (replaced atomically on success)")->required();
+  AddOverwriteFlag(cmd, &opt->overwrite);
   AddRunSwitches(cmd, &opt->switches);
   cmd->callback([opt] {
     const RunOptions options = OptionsFrom(opt->switches);
@@ -291,14 +312,15 @@ void AddMergeChunks(CLI::App* app) {
     load.initial_poses = opt->initial_poses;
     load.image_list = opt->plan + "/all.images";
     load.select_keyframes = false;
-    const Dataset dataset = LoadDataset(plan.dataset, load);
+    Dataset dataset = LoadDataset(plan.dataset, load);
+    if (!opt->switches.config.empty()) dataset.outside_files.push_back(opt->switches.config);
     std::vector<std::string> runs = opt->runs;
     if (runs.empty()) {
       for (size_t k = 0; k < plan.chunks.size(); ++k) runs.push_back(ChunkRunDir(opt->plan, k));
     }
     const nlohmann::json inputs = {{"dataset", plan.dataset}, {"format", plan.format}, {"plan", opt->plan},
                                    {"config", opt->switches.config}};
-    const RunResult r = MergeChunkRuns(dataset, options, opt->plan, runs, opt->out, inputs.dump());
+    const RunResult r = MergeChunkRuns(dataset, options, opt->plan, runs, opt->out, inputs.dump(), opt->overwrite);
     PrintRunSummary(r, opt->out);
   });
 }

@@ -56,9 +56,15 @@ struct Dataset {
   std::optional<GroundTruth> ground_truth;
   // Things the loader skipped or repaired (empty scans, dropped NaN points): the run report lists them.
   std::vector<std::string> warnings;
+  // Files read outside `root` (KITTI raw's calibration beside the drive, --initial-poses, --images):
+  // with root and the image and scan folders, what an output folder may never replace.
+  std::vector<std::string> outside_files;
 
   // Index of the LiDAR frame nearest in time to camera frame `camera_index`.
   size_t NearestLidarFrame(size_t camera_index) const;
 };
+
+// root, the folders of every image and scan, and outside_files.
+std::vector<std::string> DatasetInputPaths(const Dataset& dataset);
 
 }  // namespace lvba

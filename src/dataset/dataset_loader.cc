@@ -183,6 +183,9 @@ Dataset LoadDataset(const std::string& dir, const DatasetLoadOptions& options) {
   } else {
     dataset = ReadKittiOdometry(dir, options.initial_poses);
   }
+  for (const std::string& file : {options.initial_poses, options.image_list}) {
+    if (!file.empty()) dataset.outside_files.push_back(file);
+  }
   if (dataset.lidar_frames.empty()) throw FormatError(dir + ": no LiDAR frames");
   if (dataset.camera_frames.empty()) throw FormatError(dir + ": no camera frames");
   SelectFrames(options, &dataset);

@@ -73,6 +73,9 @@ Dataset ReadKittiRaw(const std::string& drive_dir_in) {
   const KittiCalibFile cam_to_cam(calib_dir + "/calib_cam_to_cam.txt");
   const KittiCalibFile velo_to_cam(calib_dir + "/calib_velo_to_cam.txt");
   const KittiCalibFile imu_to_velo(calib_dir + "/calib_imu_to_velo.txt");
+  for (const char* name : {"/calib_cam_to_cam.txt", "/calib_velo_to_cam.txt", "/calib_imu_to_velo.txt"}) {
+    dataset.outside_files.push_back(calib_dir + name);
+  }
   const RectifiedProjection p2 = SplitProjection(cam_to_cam.Get("P_rect_02", 12));
   const std::vector<double> size = cam_to_cam.Get("S_rect_02", 2);
   Camera& camera = dataset.rig.camera;

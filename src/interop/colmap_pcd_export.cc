@@ -114,10 +114,11 @@ void WriteMapPly(const std::string& path, const std::vector<MapPoint>& points, c
 }  // namespace
 
 ColmapPcdExportSummary ExportColmapPcd(const Dataset& d, const std::vector<Rigid3d>& world_from_lidar,
-                                       const ColmapPcdExportOptions& o, const std::string& out_dir) {
+                                       const ColmapPcdExportOptions& o, const std::string& out_dir,
+                                       bool overwrite) {
   const std::string problem = o.Check();
   if (!problem.empty()) throw OptionError(problem);
-  AtomicDirectory out(out_dir);
+  AtomicDirectory out(out_dir, {"export-colmap-pcd", overwrite, DatasetInputPaths(d)});
   const Rigid3d map_from_world = ColmapPcdMapFromWorld(d);
   const std::vector<MapPoint> points = VoxelCentroids(d, world_from_lidar, o);
   const std::vector<Eigen::Vector3d> normals = PcaNormals(points, o);

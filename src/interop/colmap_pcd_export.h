@@ -32,8 +32,10 @@ struct ColmapPcdExportSummary {
   RollPitchYaw init_rotation;                               // radians
 };
 
-// `world_from_lidar` per dataset LiDAR frame (the dataset's or refined ones). Atomic output.
+// `world_from_lidar` per dataset LiDAR frame (the dataset's or refined ones). Atomic output;
+// `overwrite` as for RunPipeline.
 ColmapPcdExportSummary ExportColmapPcd(const Dataset& dataset, const std::vector<Rigid3d>& world_from_lidar,
-                                       const ColmapPcdExportOptions& options, const std::string& out_dir);
+                                       const ColmapPcdExportOptions& options, const std::string& out_dir,
+                                       bool overwrite = false);
 
 }  // namespace lvba

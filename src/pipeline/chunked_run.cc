@@ -140,11 +140,11 @@ std::string ChunkedRunOptions::Check() const {
 }
 
 RunResult RunChunkedPipeline(const Dataset& d, const RunOptions& options, const ChunkedRunOptions& chunked,
-                             const std::string& out_dir, const std::string& inputs_json) {
+                             const std::string& out_dir, const std::string& inputs_json, bool overwrite) {
   for (const std::string& problem : {options.Check(), chunked.Check()}) {
     if (!problem.empty()) throw OptionError(problem);
   }
-  AtomicDirectory out(out_dir);
+  AtomicDirectory out(out_dir, {"run", overwrite, DatasetInputPaths(d)});
   RunLog log(Progress::IsQuiet());
   RunResult result;
   const ChunkPlan plan = PlanChunks(d, chunked.plan);
@@ -191,7 +191,7 @@ RunResult RunChunkedPipeline(const Dataset& d, const RunOptions& options, const 
 
 RunResult MergeChunkRuns(const Dataset& d, const RunOptions& options, const std::string& plan_dir,
                          const std::vector<std::string>& run_dirs, const std::string& out_dir,
-                         const std::string& inputs_json) {
+                         const std::string& inputs_json, bool overwrite) {
   const std::string problem = options.Check();
   if (!problem.empty()) throw OptionError(problem);
   const ChunkPlan plan = ReadChunkPlan(plan_dir);
@@ -199,7 +199,10 @@ RunResult MergeChunkRuns(const Dataset& d, const RunOptions& options, const std:
     throw OptionError(plan_dir + "/plan.json has " + std::to_string(plan.chunks.size()) + " chunks but " +
                       std::to_string(run_dirs.size()) + " run folders were given");
   }
-  AtomicDirectory out(out_dir);
+  std::vector<std::string> inputs = DatasetInputPaths(d);
+  inputs.push_back(plan_dir);
+  inputs.insert(inputs.end(), run_dirs.begin(), run_dirs.end());
+  AtomicDirectory out(out_dir, {"merge-chunks", overwrite, inputs});
   RunLog log(Progress::IsQuiet());
   RunResult result;
   for (size_t k = 0; k < run_dirs.size(); ++k) AddChunkReport(run_dirs[k], k, &result);

@@ -27,13 +27,16 @@ struct ChunkedRunOptions {
   std::string Check() const;
 };
 
+// `overwrite` (--overwrite) lets out_dir replace a folder lvba did not write; it may never replace
+// what the dataset reads (util/output_folder.h).
 RunResult RunChunkedPipeline(const Dataset& dataset, const RunOptions& options, const ChunkedRunOptions& chunked,
-                             const std::string& out_dir, const std::string& inputs_json = "{}");
+                             const std::string& out_dir, const std::string& inputs_json = "{}", bool overwrite = false);
 
 // The merge step alone (`lvba merge-chunks`): `plan_dir` holds plan.json, `run_dirs[k]` chunk k's
-// run output. Writes the outputs of a run into `out_dir` (atomically).
+// run output. Writes the outputs of a run into `out_dir` (atomically); it may never replace the plan
+// or a run folder.
 RunResult MergeChunkRuns(const Dataset& dataset, const RunOptions& options, const std::string& plan_dir,
                          const std::vector<std::string>& run_dirs, const std::string& out_dir,
-                         const std::string& inputs_json = "{}");
+                         const std::string& inputs_json = "{}", bool overwrite = false);
 
 }  // namespace lvba

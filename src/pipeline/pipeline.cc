@@ -16,11 +16,11 @@
 namespace lvba {
 
 RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::string& out_dir,
-                      const std::string& inputs_json) {
+                      const std::string& inputs_json, bool overwrite) {
   const std::string problem = options.Check();
   if (!problem.empty()) throw OptionError(problem);
   // Created first: an unwritable output folder fails before any work is done.
-  AtomicDirectory out(out_dir);
+  AtomicDirectory out(out_dir, {"run", overwrite, DatasetInputPaths(d)});
   RunLog log(Progress::IsQuiet());
   RunResult result;
   log.Info("dataset: " + d.format + ", " + std::to_string(d.camera_frames.size()) + " camera frames, " +

@@ -44,7 +44,9 @@ struct RunResult {
 constexpr int kExitDegraded = 3;
 
 // `inputs` is a free-form description (dataset path, format, config) copied into report.json.
+// `overwrite` (--overwrite) lets out_dir replace a folder lvba did not write; it may never replace
+// what the dataset reads (util/output_folder.h).
 RunResult RunPipeline(const Dataset& dataset, const RunOptions& options, const std::string& out_dir,
-                      const std::string& inputs_json = "{}");
+                      const std::string& inputs_json = "{}", bool overwrite = false);
 
 }  // namespace lvba

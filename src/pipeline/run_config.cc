@@ -42,6 +42,8 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
       {"visual.pyramid_levels", "coarse-to-fine levels (II-C-5)", &v.pyramid_levels},
       {"visual.outer_iterations", "per level: regenerate scene points, visibility, reference colours", &v.outer_iterations},
       {"visual.max_lm_iterations", "LM iterations per outer iteration", &v.max_lm_iterations},
+      {"visual.function_tolerance", "LM stops when a step lowers the cost by less than this fraction", &v.function_tolerance},
+      {"visual.solver", "direct (normal equations per image pair) or ceres", &v.solver},
       {"visual.image_blur_sigma", "Gaussian blur of each pyramid level (pixels)", &v.image_blur_sigma},
       {"visual.patch_size", "N of the N x N patch (odd)", &v.patch_size},
       {"visual.grid_cell", "scene point grid cell (pixels of the level), II-C-1", &v.grid_cell},

@@ -130,11 +130,11 @@ std::string SimulatorOptions::Check() const {
   return "";
 }
 
-SimulationSummary Simulate(const SimulatorOptions& options, const std::string& out_dir) {
+SimulationSummary Simulate(const SimulatorOptions& options, const std::string& out_dir, bool overwrite) {
   const std::string problem = options.Check();
   if (!problem.empty()) throw OptionError(problem);
   namespace fs = std::filesystem;
-  AtomicDirectory out(out_dir);
+  AtomicDirectory out(out_dir, {"simulate", overwrite, {}});
   const std::string root = out.path();
   fs::create_directories(root + "/lidar/scans");
   fs::create_directories(root + "/camera/images");

@@ -42,7 +42,8 @@ struct SimulationSummary {
   size_t images = 0;
 };
 
-// Writes the dataset to `out_dir` atomically (an earlier folder is replaced only on success).
-SimulationSummary Simulate(const SimulatorOptions& options, const std::string& out_dir);
+// Writes the dataset to `out_dir` atomically (an earlier folder is replaced only on success);
+// `overwrite` lets it replace a folder that is not an earlier `lvba simulate` output.
+SimulationSummary Simulate(const SimulatorOptions& options, const std::string& out_dir, bool overwrite = false);
 
 }  // namespace lvba

@@ -41,9 +41,10 @@ void RemoveStaleTemporaries(const std::string& final_path) {
 
 }  // namespace
 
-AtomicDirectory::AtomicDirectory(std::string final_path)
-    : final_path_(fs::path(final_path).lexically_normal().string()) {
+AtomicDirectory::AtomicDirectory(std::string final_path, OutputFolderRules rules)
+    : final_path_(fs::path(final_path).lexically_normal().string()), rules_(std::move(rules)) {
   if (!final_path_.empty() && final_path_.back() == '/') final_path_.pop_back();
+  CheckOutputFolder(final_path_, rules_);
   temp_path_ = TemporarySibling(final_path_);
   std::error_code ec;
   const fs::path parent = fs::absolute(final_path_).parent_path();
@@ -51,6 +52,7 @@ AtomicDirectory::AtomicDirectory(std::string final_path)
   if (!ec) RemoveStaleTemporaries(final_path_);
   if (!ec) fs::create_directory(temp_path_, ec);
   if (ec) throw IoError(final_path_ + ": cannot create the output folder (" + ec.message() + ")");
+  WriteOutputMarker(temp_path_, rules_.command);
 }
 
 AtomicDirectory::~AtomicDirectory() {
@@ -61,6 +63,7 @@ AtomicDirectory::~AtomicDirectory() {
 }
 
 void AtomicDirectory::Commit() {
+  CheckOutputFolder(final_path_, rules_);
   std::error_code ec;
   std::string old;
   if (fs::exists(final_path_)) {

@@ -80,13 +80,15 @@ PhotometricCost::PhotometricCost(const ReferencePatch* patch, const FloatImage* 
   *mutable_parameter_block_sizes() = {7, 7, 1, 1};
 }
 
-// One pass over the patch: residuals, and for each residual row its tangent Jacobian rows (1 x 6
-// per pose) and exposure derivatives, handed to `row_sink(row, d_ref, d_target, d_eps_ref,
-// d_eps_target)`. Everything per evaluation is on the stack: this runs once per residual block and
-// LM iteration, the hot loop of the visual BA.
-template <typename RowSink>
-void PhotometricCost::EvaluateRows(double const* const* parameters, double* residuals, bool jacobians,
-                                   RowSink&& row_sink) const {
+// One pass over the patch. For each pixel i that lands inside the target, `pixel_sink(i, r, g, jw,
+// d_eps_ref, d_eps_target)` gets its three residuals r, the weighted image gradient g (3 x 2, one
+// row per channel) and the warp's tangent Jacobian jw (2 x 12: reference pose, target pose), so
+// that a residual row's pose Jacobian is g.row(c) * jw; pixels outside give zero residuals and no
+// call. Everything is on the stack: this runs once per residual block and LM iteration, the hot
+// loop of the visual BA.
+template <typename PixelSink>
+void PhotometricCost::EvaluatePixels(double const* const* parameters, double* residuals, bool jacobians,
+                                     PixelSink&& pixel_sink) const {
   const Rigid3d ref = BlockToPose(parameters[0]), target = BlockToPose(parameters[1]);
   const double eps_r = parameters[2][0], eps_t = parameters[3][0];
   const double a = 1.0 / (eps_r * eps_r) + 1.0 / (eps_t * eps_t);
@@ -95,28 +97,52 @@ void PhotometricCost::EvaluateRows(double const* const* parameters, double* resi
   const double dw_r = weighted_ ? inv_sigma_ * std::pow(a, -1.5) / (eps_r * eps_r * eps_r) : 0.0;
   const double dw_t = weighted_ ? inv_sigma_ * std::pow(a, -1.5) / (eps_t * eps_t * eps_t) : 0.0;
   const PatchWarp warp(*patch_, ref, target, *camera_, level_);
-  const Eigen::Matrix<double, 1, 6> zero = Eigen::Matrix<double, 1, 6>::Zero();
+  Eigen::Matrix<double, 2, 12> jw;
+  Eigen::Matrix<double, 2, 6> j_ref, j_target;
   for (size_t i = 0; i < patch_->rays.size(); ++i) {
     Eigen::Vector2d u;
-    Eigen::Matrix<double, 2, 6> j_ref, j_target;
     Eigen::Vector3d value, gx, gy;
-    const bool ok = warp.Warp(i, &u, jacobians ? &j_ref : nullptr, jacobians ? &j_target : nullptr) &&
-                    target_->Sample(u.x(), u.y(), &value, &gx, &gy);
-    for (int c = 0; c < 3; ++c) {
-      const int row = static_cast<int>(3 * i + c);
-      if (!ok) {
-        residuals[row] = 0;
-        if (jacobians) row_sink(row, zero, zero, 0.0, 0.0);
-        continue;
-      }
-      const double e = value[c] / eps_t - patch_->colors[i][c] / eps_r;
-      residuals[row] = w * e;
-      if (!jacobians) continue;
-      const Eigen::RowVector2d grad = (w / eps_t) * Eigen::RowVector2d(gx[c], gy[c]);
-      row_sink(row, grad * j_ref, grad * j_target, dw_r * e + w * patch_->colors[i][c] / (eps_r * eps_r),
-               dw_t * e - w * value[c] / (eps_t * eps_t));
+    double* r = residuals + 3 * i;
+    if (!warp.Warp(i, &u, jacobians ? &j_ref : nullptr, jacobians ? &j_target : nullptr) ||
+        !target_->Sample(u.x(), u.y(), &value, &gx, &gy)) {
+      r[0] = r[1] = r[2] = 0;
+      continue;
     }
+    const Eigen::Vector3d& color = patch_->colors[i];
+    const Eigen::Vector3d e = value / eps_t - color / eps_r;
+    Eigen::Map<Eigen::Vector3d> pixel_residuals(r);
+    pixel_residuals = w * e;
+    if (!jacobians) continue;
+    jw << j_ref, j_target;
+    Eigen::Matrix<double, 3, 2> g;
+    g << gx, gy;
+    g *= w / eps_t;
+    const Eigen::Vector3d d_eps_r = dw_r * e + (w / (eps_r * eps_r)) * color;
+    const Eigen::Vector3d d_eps_t = dw_t * e - (w / (eps_t * eps_t)) * value;
+    pixel_sink(i, Eigen::Map<const Eigen::Vector3d>(r), g, jw, d_eps_r, d_eps_t);
   }
+}
+
+// Row by row (Ceres' layout): `row_sink(row, d_ref, d_target, d_eps_ref, d_eps_target)`, zero rows
+// for pixels outside the target.
+template <typename RowSink>
+void PhotometricCost::EvaluateRows(double const* const* parameters, double* residuals, bool jacobians,
+                                   RowSink&& row_sink) const {
+  if (!jacobians) {
+    EvaluatePixels(parameters, residuals, false, [](size_t, const auto&, const auto&, const auto&, const auto&, const auto&) {});
+    return;
+  }
+  // Zero rows first; the pixels inside the target overwrite theirs.
+  const Eigen::Matrix<double, 1, 6> zero = Eigen::Matrix<double, 1, 6>::Zero();
+  for (int row = 0; row < num_residuals(); ++row) row_sink(row, zero, zero, 0.0, 0.0);
+  EvaluatePixels(parameters, residuals, true,
+                 [&](size_t i, const Eigen::Vector3d&, const Eigen::Matrix<double, 3, 2>& g,
+                     const Eigen::Matrix<double, 2, 12>& jw, const Eigen::Vector3d& er, const Eigen::Vector3d& et) {
+                   for (int c = 0; c < 3; ++c) {
+                     const Eigen::Matrix<double, 1, 12> row = g.row(c) * jw;
+                     row_sink(static_cast<int>(3 * i + c), row.leftCols<6>(), row.rightCols<6>(), er[c], et[c]);
+                   }
+                 });
 }
 
 bool PhotometricCost::EvaluateTangent(double const* const* parameters, double* residuals, Eigen::MatrixXd* d_ref_pose,
@@ -134,6 +160,44 @@ bool PhotometricCost::EvaluateTangent(double const* const* parameters, double* r
                  (*d_eps_ref)[row] = er;
                  (*d_eps_target)[row] = et;
                });
+  return true;
+}
+
+bool PhotometricCost::NormalEquations(double const* const* parameters, Matrix14* jtj, Vector14* jtr,
+                                      double* squared_norm) const {
+  for (int k : {2, 3}) {
+    if (!(parameters[k][0] >= kMinExposure && parameters[k][0] <= kMaxExposure)) return false;
+  }
+  thread_local std::vector<double> residuals;
+  residuals.resize(num_residuals());
+  // Per pixel the three channels share the warp Jacobian jw, so the pose block is jw^T S jw with
+  // S = g^T g (2 x 2): a fraction of the work of three 14-column rank updates.
+  Eigen::Matrix<double, 12, 12> pose = Eigen::Matrix<double, 12, 12>::Zero();
+  Eigen::Matrix<double, 12, 2> pose_eps = Eigen::Matrix<double, 12, 2>::Zero();
+  Eigen::Matrix2d eps = Eigen::Matrix2d::Zero();
+  Eigen::Matrix<double, 12, 1> g_pose = Eigen::Matrix<double, 12, 1>::Zero();
+  Eigen::Vector2d g_eps = Eigen::Vector2d::Zero();
+  EvaluatePixels(parameters, residuals.data(), true,
+                 [&](size_t, const Eigen::Vector3d& r, const Eigen::Matrix<double, 3, 2>& g,
+                     const Eigen::Matrix<double, 2, 12>& jw, const Eigen::Vector3d& er, const Eigen::Vector3d& et) {
+                   Eigen::Matrix<double, 3, 2> d_eps;
+                   d_eps << er, et;
+                   // lazyProduct: coefficient-wise code for these small fixed sizes, not Eigen's GEMM.
+                   const Eigen::Matrix2d s = g.transpose().lazyProduct(g);
+                   const Eigen::Matrix<double, 12, 2> jw_t_s = jw.transpose().lazyProduct(s);
+                   pose.noalias() += jw_t_s.lazyProduct(jw);
+                   pose_eps.noalias() += jw.transpose().lazyProduct(g.transpose().lazyProduct(d_eps));
+                   eps.noalias() += d_eps.transpose().lazyProduct(d_eps);
+                   g_pose.noalias() += jw.transpose().lazyProduct(g.transpose() * r);
+                   g_eps.noalias() += d_eps.transpose() * r;
+                 });
+  jtj->topLeftCorner<12, 12>() = pose;
+  jtj->topRightCorner<12, 2>() = pose_eps;
+  jtj->bottomRightCorner<2, 2>() = eps;
+  jtj->bottomLeftCorner<2, 12>() = pose_eps.transpose();
+  jtr->head<12>() = g_pose;
+  jtr->tail<2>() = g_eps;
+  *squared_norm = Eigen::Map<const Eigen::VectorXd>(residuals.data(), residuals.size()).squaredNorm();
   return true;
 }
 

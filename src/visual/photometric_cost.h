@@ -77,8 +77,17 @@ class PhotometricCost : public ceres::CostFunction {
   // Jacobians in the poses' tangent spaces (rows: residuals; 6 columns each) and for the exposures.
   bool EvaluateTangent(double const* const* parameters, double* residuals, Eigen::MatrixXd* d_ref_pose,
                        Eigen::MatrixXd* d_target_pose, Eigen::VectorXd* d_eps_ref, Eigen::VectorXd* d_eps_target) const;
+  // The block's Gauss-Newton terms for a solver that keeps no Jacobian (visual/direct_solver.h):
+  // with J the tangent Jacobian (columns: reference pose 6, target pose 6, eps_ref, eps_target),
+  // sets jtj to J^T J, jtr to J^T r and |r|^2. False outside the
+  // exposure range, as Evaluate().
+  using Matrix14 = Eigen::Matrix<double, 14, 14>;
+  using Vector14 = Eigen::Matrix<double, 14, 1>;
+  bool NormalEquations(double const* const* parameters, Matrix14* jtj, Vector14* jtr, double* squared_norm) const;
 
  private:
+  template <typename PixelSink>
+  void EvaluatePixels(double const* const* parameters, double* residuals, bool jacobians, PixelSink&& pixel_sink) const;
   template <typename RowSink>
   void EvaluateRows(double const* const* parameters, double* residuals, bool jacobians, RowSink&& row_sink) const;
 

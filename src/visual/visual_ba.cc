@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include "util/progress.h"
+#include "visual/direct_solver.h"
 #include "visual/pose_manifold.h"
 #include "visual/pose_prior.h"
 
@@ -25,14 +26,10 @@ ceres::LossFunction* MakeLoss(const VisualBAOptions& o, int residuals) {
 }
 
 // MakeCommonOffsetPriorCost over each run of common_offset_window consecutive free images.
-void AddCommonOffsetPriors(const VisualBAOptions& options, const VisualBAConfig& config,
-                           const std::vector<Rigid3d>& priors, std::vector<std::array<double, 7>>& poses,
-                           double* correction, ceres::Problem* problem) {
-  if (!problem->HasParameterBlock(correction)) return;
-  std::vector<image_t> free;  // config.images is ordered by id, i.e. by time
-  for (image_t id : config.images) {
-    if (problem->HasParameterBlock(poses[id].data()) && !config.constant_poses.count(id)) free.push_back(id);
-  }
+template <typename Backend>
+void AddCommonOffsetPriors(const VisualBAOptions& options, const std::vector<Rigid3d>& priors,
+                           const std::vector<image_t>& free, std::vector<std::array<double, 7>>& poses,
+                           double* correction, Backend& problem) {
   const size_t window = options.common_offset_window > 0 ? size_t(options.common_offset_window) : free.size();
   for (size_t begin = 0; begin < free.size(); begin += window) {
     // A short last run joins the one before it rather than standing on a few frames.
@@ -47,17 +44,88 @@ void AddCommonOffsetPriors(const VisualBAOptions& options, const VisualBAConfig&
     blocks.push_back(correction);
     // Saturating at twice the per-frame prior sigma: a frame that far off is not part of the
     // common offset (pose_prior.h).
-    problem->AddResidualBlock(
-        MakeCommonOffsetPriorCost(run_priors, options.common_offset_prior_m, 2.0 * options.prior_translation_m), nullptr,
-        blocks);
+    problem.Add(MakeCommonOffsetPriorCost(run_priors, options.common_offset_prior_m, 2.0 * options.prior_translation_m),
+                nullptr, blocks);
     if (end == free.size()) break;
   }
 }
 
+// The two solvers behind one face, so that the problem is built once (DirectProblem mirrors
+// ceres::Problem; direct_solver.h).
+class CeresBackend {
+ public:
+  using Id = ceres::ResidualBlockId;
+  CeresBackend() : problem_(Options()) {}
+  void AddPose(double* x) { problem_.AddParameterBlock(x, 7, &manifold_); }
+  void AddScalar(double* x) { problem_.AddParameterBlock(x, 1); }
+  bool Has(double* x) const { return problem_.HasParameterBlock(x); }
+  void SetConstant(double* x) { problem_.SetParameterBlockConstant(x); }
+  Id Add(ceres::CostFunction* cost, ceres::LossFunction* loss, const std::vector<double*>& blocks) {
+    return problem_.AddResidualBlock(cost, loss, blocks);
+  }
+  void Remove(Id id) { problem_.RemoveResidualBlock(id); }
+  double BlockCost(Id id) {
+    double c = 0;
+    problem_.EvaluateResidualBlock(id, false, &c, nullptr, nullptr);
+    return c;
+  }
+  DirectSolverSummary Solve(const VisualBAOptions& o) {
+    ceres::Solver::Options solver;
+    solver.minimizer_type = ceres::TRUST_REGION;
+    solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    // Sparse even for few images: a dense solver would store the Jacobian densely (residuals x
+    // all pose parameters), gigabytes for a few dozen frames.
+    solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    solver.max_num_iterations = o.max_lm_iterations;
+    solver.num_threads = omp_get_max_threads();
+    solver.function_tolerance = o.function_tolerance;
+    solver.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem_, &summary);
+    DirectSolverSummary s;
+    s.initial_cost = summary.initial_cost, s.final_cost = summary.final_cost;
+    s.iterations = static_cast<int>(summary.iterations.size()), s.successful_steps = summary.num_successful_steps;
+    return s;
+  }
+
+ private:
+  static ceres::Problem::Options Options() {
+    ceres::Problem::Options o;
+    o.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    return o;
+  }
+  CamFromWorldManifold manifold_;
+  ceres::Problem problem_;
+};
+
+class DirectBackend {
+ public:
+  using Id = size_t;
+  void AddPose(double* x) { problem_.AddParameterBlock(x, true); }
+  void AddScalar(double* x) { problem_.AddParameterBlock(x, false); }
+  bool Has(double* x) const { return problem_.HasParameterBlock(x); }
+  void SetConstant(double* x) { problem_.SetParameterBlockConstant(x); }
+  Id Add(ceres::CostFunction* cost, ceres::LossFunction* loss, const std::vector<double*>& blocks) {
+    return problem_.AddResidualBlock(cost, loss, blocks);
+  }
+  void Remove(Id id) { problem_.RemoveResidualBlock(id); }
+  double BlockCost(Id id) const { return problem_.ResidualBlockCost(id); }
+  DirectSolverSummary Solve(const VisualBAOptions& o) {
+    DirectSolverOptions d;
+    d.max_iterations = o.max_lm_iterations;
+    d.function_tolerance = o.function_tolerance;
+    return problem_.Solve(d);
+  }
+
+ private:
+  DirectProblem problem_;
+};
+
 }  // namespace
 
-AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int level, const std::vector<Rigid3d>& priors,
-                                                Reconstruction* rec, Rigid3d* prior_correction) const {
+template <typename Backend>
+AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, int level, const std::vector<Rigid3d>& priors,
+                                                    Reconstruction* rec, Rigid3d* prior_correction) const {
   AdjusterReport report;
   const size_t n = rec->Images().size();
   std::vector<std::array<double, 7>> poses(n);
@@ -78,12 +146,9 @@ AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int 
     if (!MakeReferencePatch(sp, rec->GetImage(sp.reference).cam_from_world, frames, level, options_.patch_size, patch.get())) continue;
     patches.emplace_back(pid, std::move(patch));
   }
-  ceres::Problem::Options problem_options;
-  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
-  CamFromWorldManifold manifold;
+  Backend problem;
   struct Block {
-    ceres::ResidualBlockId id;
+    typename Backend::Id id;
     image_t ref, target;
   };
   std::vector<Block> blocks;
@@ -93,11 +158,11 @@ AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int 
     for (size_t k = 1; k < point.track.size(); ++k) {
       const image_t target = point.track[k].image_id;
       if (!config_.images.count(ref) || !config_.images.count(target)) continue;
+      for (image_t id : {ref, target}) problem.AddPose(poses[id].data()), problem.AddScalar(&exposures[id]);
       auto* cost = new PhotometricCost(patch.get(), &frames.pyramids[target].Level(level), frames.camera, level,
                                        options_.photometric_sigma);
-      const ceres::ResidualBlockId id = problem.AddResidualBlock(cost, MakeLoss(options_, cost->num_residuals()),
-                                                                 poses[ref].data(), poses[target].data(), &exposures[ref],
-                                                                 &exposures[target]);
+      const auto id = problem.Add(cost, MakeLoss(options_, cost->num_residuals()),
+                                  {poses[ref].data(), poses[target].data(), &exposures[ref], &exposures[target]});
       blocks.push_back({id, ref, target});
     }
   }
@@ -106,65 +171,51 @@ AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int 
   for (const Block& b : blocks) ++report.blocks_per_image[b.ref], ++report.blocks_per_image[b.target];
   std::array<double, 7> correction;
   PoseToBlock(*prior_correction, correction.data());
+  std::vector<image_t> free;  // config.images is ordered by id, i.e. by time
   for (image_t id : config_.images) {
-    if (!problem.HasParameterBlock(poses[id].data())) continue;
-    problem.SetManifold(poses[id].data(), &manifold);
-    problem.AddResidualBlock(
-        MakeCorrectedPosePriorCost(priors[id], options_.prior_rotation_deg * M_PI / 180, options_.prior_translation_m),
-        nullptr, poses[id].data(), correction.data());
-    if (config_.constant_poses.count(id)) problem.SetParameterBlockConstant(poses[id].data());
-    // Exposures stay in PhotometricCost's valid range by the cost refusing to evaluate outside it
-    // (a rejected LM step), not by Ceres bounds: with bounds Ceres adds a projected line search
-    // with gradient evaluations to every iteration, a third of the visual BA's work (profile in
-    // BENCHMARKS.md).
-    if (config_.constant_exposures.count(id)) problem.SetParameterBlockConstant(&exposures[id]);
-  }
-  if (problem.HasParameterBlock(correction.data())) {
-    problem.SetManifold(correction.data(), &manifold);
-    if (options_.estimate_extrinsic_correction) {
-      problem.AddResidualBlock(
-          MakeCorrectionPriorCost(options_.extrinsic_prior_deg * M_PI / 180, options_.extrinsic_prior_m), nullptr,
-          correction.data());
+    if (!problem.Has(poses[id].data())) continue;
+    problem.AddPose(correction.data());
+    problem.Add(MakeCorrectedPosePriorCost(priors[id], options_.prior_rotation_deg * M_PI / 180, options_.prior_translation_m),
+                nullptr, {poses[id].data(), correction.data()});
+    if (config_.constant_poses.count(id)) {
+      problem.SetConstant(poses[id].data());
     } else {
-      problem.SetParameterBlockConstant(correction.data());
+      free.push_back(id);
     }
+    // Exposures stay in PhotometricCost's valid range by the cost refusing to evaluate outside it
+    // (a rejected LM step), not by bounds: with bounds Ceres adds a projected line search with
+    // gradient evaluations to every iteration (profile in BENCHMARKS.md).
+    if (config_.constant_exposures.count(id)) problem.SetConstant(&exposures[id]);
   }
-  AddCommonOffsetPriors(options_, config_, priors, poses, correction.data(), &problem);
+  if (problem.Has(correction.data())) {
+    if (options_.estimate_extrinsic_correction) {
+      problem.Add(MakeCorrectionPriorCost(options_.extrinsic_prior_deg * M_PI / 180, options_.extrinsic_prior_m), nullptr,
+                  {correction.data()});
+    } else {
+      problem.SetConstant(correction.data());
+    }
+    AddCommonOffsetPriors(options_, priors, free, poses, correction.data(), problem);
+  }
   if (blocks.empty()) return report;
-  ceres::Solver::Options solver;
-  solver.minimizer_type = ceres::TRUST_REGION;
-  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  // Sparse even for few images: a dense solver would store the Jacobian densely (residuals x all
-  // pose parameters), gigabytes for a few dozen frames.
-  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver.max_num_iterations = options_.max_lm_iterations;
-  solver.num_threads = omp_get_max_threads();
-  solver.function_tolerance = 1e-7;
-  solver.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
+  DirectSolverSummary summary = problem.Solve(options_);
   report.initial_cost = summary.initial_cost;
-  report.iterations = summary.num_successful_steps;
+  report.iterations = summary.successful_steps;
   // Outlier rejection: drop blocks far above the median residual and solve again.
   std::vector<double> costs(blocks.size());
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    double c;
-    problem.EvaluateResidualBlock(blocks[b].id, false, &c, nullptr, nullptr);
-    costs[b] = c;
-  }
+  for (size_t b = 0; b < blocks.size(); ++b) costs[b] = problem.BlockCost(blocks[b].id);
   std::vector<double> sorted = costs;
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   const double limit = options_.outlier_factor * options_.outlier_factor * sorted[sorted.size() / 2];
   for (size_t b = 0; b < blocks.size(); ++b) {
     if (costs[b] > limit) {
-      problem.RemoveResidualBlock(blocks[b].id);
+      problem.Remove(blocks[b].id);
       --report.blocks_per_image[blocks[b].ref], --report.blocks_per_image[blocks[b].target];
       ++report.outlier_blocks;
     }
   }
   if (report.outlier_blocks > 0) {
-    ceres::Solve(solver, &problem, &summary);
-    report.iterations += summary.num_successful_steps;
+    summary = problem.Solve(options_);
+    report.iterations += summary.successful_steps;
   }
   report.final_cost = summary.final_cost;
   *prior_correction = BlockToPose(correction.data());
@@ -174,6 +225,12 @@ AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int 
     image.exposure = exposures[id];
   }
   return report;
+}
+
+AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int level, const std::vector<Rigid3d>& priors,
+                                                Reconstruction* rec, Rigid3d* prior_correction) const {
+  if (options_.solver == "ceres") return SolveWith<CeresBackend>(frames, level, priors, rec, prior_correction);
+  return SolveWith<DirectBackend>(frames, level, priors, rec, prior_correction);
 }
 
 Reconstruction ScenePointsToReconstruction(const std::vector<ScenePoint>& points, const Camera& camera,

@@ -5,7 +5,8 @@
 //                             which poses and exposures are constant. The LiDAR map fixes the pose
 //                             gauge (scene points are not parameters); the exposure gauge is the
 //                             first image's eps = 1 (Appendix A, eq. 7).
-//   PhotometricBundleAdjuster ~ colmap::BundleAdjuster: builds the Ceres problem from the
+//   PhotometricBundleAdjuster ~ colmap::BundleAdjuster: builds the problem (Ceres' or the direct
+//                             normal-equation solver's, visual/direct_solver.h) from the
 //                             reconstruction (images = poses + exposures; points3D = scene points,
 //                             track[0] the reference frame, the rest targets), with PhotometricCost
 //                             where COLMAP puts its reprojection cost, plus one pose-prior block per
@@ -47,6 +48,10 @@ class PhotometricBundleAdjuster {
                        Reconstruction* reconstruction, Rigid3d* prior_correction) const;
 
  private:
+  template <typename Backend>
+  AdjusterReport SolveWith(const VisualFrames& frames, int level, const std::vector<Rigid3d>& priors,
+                           Reconstruction* reconstruction, Rigid3d* prior_correction) const;
+
   VisualBAOptions options_;
   VisualBAConfig config_;
 };

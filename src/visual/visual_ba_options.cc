@@ -5,6 +5,8 @@ namespace lvba {
 std::string VisualBAOptions::Check() const {
   if (pyramid_levels < 1 || pyramid_levels > 6) return "pyramid_levels must be in [1, 6]";
   if (outer_iterations < 1 || max_lm_iterations < 1) return "outer_iterations and max_lm_iterations must be >= 1";
+  if (!(function_tolerance >= 0)) return "function_tolerance must be >= 0";
+  if (solver != "direct" && solver != "ceres") return "solver must be direct or ceres";
   if (patch_size < 3 || patch_size % 2 == 0) return "patch_size must be odd and >= 3";
   if (grid_cell < 2) return "grid_cell must be >= 2";
   if (window < 1) return "window must be >= 1";

@@ -9,6 +9,15 @@ struct VisualBAOptions {
   int pyramid_levels = 3;          // coarse-to-fine levels (II-C-5); level 0 is full resolution
   int outer_iterations = 2;        // per level: regenerate scene points, visibility, reference colours
   int max_lm_iterations = 40;      // per outer iteration
+  // LM stops when a step lowers the cost by less than this fraction of it. On the KITTI sample
+  // (51 frames) 1e-7 / 1e-6 / 1e-5 take 243 / 165 / 116 LM steps for 17.600 / 17.614 / 17.596 dB;
+  // on a simulated street (seed 5) 1e-5 leaves the median rotation error at 0.105 deg, 1e-6 at
+  // 0.097 deg (BENCHMARKS.md).
+  double function_tolerance = 1e-6;
+  // "direct": LM on normal equations summed per image pair, no stored Jacobian
+  // (visual/direct_solver.h); "ceres": the same problem in Ceres (sparse normal Cholesky). Both
+  // reach the same optimum; direct is several times faster and smaller.
+  std::string solver = "direct";
   // Gaussian blur (pixels of each level) of the pyramid images: without it bilinear interpolation
   // of sharp texture biases sub-pixel alignment (measured: ~1 px at full resolution).
   double image_blur_sigma = 1.0;

@@ -1,0 +1,379 @@
+#include "visual/direct_solver.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <unordered_map>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include "visual/photometric_cost.h"
+#include "visual/pose_manifold.h"
+
+namespace lvba {
+
+std::string DirectSolverOptions::Check() const {
+  if (max_iterations < 0) return "visual solver: max_iterations must be >= 0";
+  if (!(function_tolerance >= 0) || !(gradient_tolerance >= 0) || !(parameter_tolerance >= 0)) {
+    return "visual solver: tolerances must be >= 0";
+  }
+  if (!(initial_radius > 0)) return "visual solver: initial_radius must be > 0";
+  return "";
+}
+
+namespace {
+
+struct Parameter {
+  double* values = nullptr;
+  bool pose = false;
+  bool constant = false;
+  int offset = -1;  // in the tangent vector; -1 when constant
+  int ambient() const { return pose ? 7 : 1; }
+  int tangent() const { return pose ? 6 : 1; }
+};
+
+struct Residual {
+  std::unique_ptr<ceres::CostFunction> cost;
+  std::unique_ptr<ceres::LossFunction> loss;
+  std::vector<int> parameters;
+  const PhotometricCost* photometric = nullptr;
+  bool removed = false;
+};
+
+// rho(s), rho'(s) of the block's loss (none: s, 1).
+void Robust(const ceres::LossFunction* loss, double s, double rho[3]) {
+  if (loss == nullptr) {
+    rho[0] = s, rho[1] = 1, rho[2] = 0;
+    return;
+  }
+  loss->Evaluate(s, rho);
+}
+
+// Photometric blocks over the same four parameters (an image pair) share one 14 x 14 sum.
+struct PairGroup {
+  std::array<int, 4> parameters;  // reference pose, target pose, eps_ref, eps_target
+  std::vector<size_t> residuals;
+  PhotometricCost::Matrix14 jtj;  // upper triangle accumulated
+  PhotometricCost::Vector14 jtr;
+  double cost = 0;
+  bool ok = true;
+};
+
+}  // namespace
+
+struct DirectProblem::Impl {
+  std::vector<Parameter> parameters;
+  std::unordered_map<const double*, int> index;
+  std::vector<Residual> residuals;
+
+  // Set up by Solve().
+  int size = 0;
+  std::vector<PairGroup> groups;
+  std::vector<size_t> others;  // non-photometric residual ids
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::VectorXd gradient;
+  double cost = 0;
+
+  std::vector<const double*> Values(const Residual& r) const {
+    std::vector<const double*> v;
+    for (int p : r.parameters) v.push_back(parameters[p].values);
+    return v;
+  }
+
+  // 1/2 rho(|r|^2) of one block; false when the cost refuses the values.
+  bool BlockCost(const Residual& r, double* cost_out) const {
+    thread_local std::vector<double> buffer;
+    buffer.resize(r.cost->num_residuals());
+    const std::vector<const double*> v = Values(r);
+    if (!r.cost->Evaluate(v.data(), buffer.data(), nullptr)) return false;
+    double s = 0;
+    for (double e : buffer) s += e * e;
+    double rho[3];
+    Robust(r.loss.get(), s, rho);
+    *cost_out = 0.5 * rho[0];
+    return true;
+  }
+
+  bool Evaluate(double* total) {
+    std::vector<double> group_cost(groups.size(), 0.0);
+    std::vector<char> ok(groups.size(), 1);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long g = 0; g < static_cast<long>(groups.size()); ++g) {
+      for (size_t id : groups[g].residuals) {
+        double c;
+        if (!BlockCost(residuals[id], &c)) {
+          ok[g] = 0;
+          break;
+        }
+        group_cost[g] += c;
+      }
+    }
+    double sum = 0;
+    for (size_t g = 0; g < groups.size(); ++g) {
+      if (!ok[g]) return false;
+      sum += group_cost[g];
+    }
+    for (size_t id : others) {
+      double c;
+      if (!BlockCost(residuals[id], &c)) return false;
+      sum += c;
+    }
+    *total = sum;
+    return true;
+  }
+
+  // Adds w * block(a, b) of a block's tangent Hessian (rows of parameter a, columns of b) to the
+  // lower triangle of the global matrix.
+  void AddBlock(int a, int b, const Eigen::Ref<const Eigen::MatrixXd>& block) {
+    const Parameter& pa = parameters[a];
+    const Parameter& pb = parameters[b];
+    if (pa.offset < 0 || pb.offset < 0) return;
+    for (int i = 0; i < pa.tangent(); ++i) {
+      for (int j = 0; j < pb.tangent(); ++j) {
+        const int row = pa.offset + i, col = pb.offset + j;
+        if (row >= col) triplets.emplace_back(row, col, block(i, j));
+      }
+    }
+  }
+
+  void AddGradient(int a, const Eigen::Ref<const Eigen::VectorXd>& g) {
+    const Parameter& p = parameters[a];
+    if (p.offset >= 0) gradient.segment(p.offset, p.tangent()) += g;
+  }
+
+  // H (lower triangle, as triplets), gradient and cost at the current values.
+  bool Linearize() {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long g = 0; g < static_cast<long>(groups.size()); ++g) {
+      PairGroup& group = groups[g];
+      group.jtj.setZero();
+      group.jtr.setZero();
+      group.cost = 0;
+      group.ok = true;
+      PhotometricCost::Matrix14 jtj;
+      PhotometricCost::Vector14 jtr;
+      for (size_t id : group.residuals) {
+        const Residual& r = residuals[id];
+        const std::vector<const double*> v = Values(r);
+        double s;
+        if (!r.photometric->NormalEquations(v.data(), &jtj, &jtr, &s)) {
+          group.ok = false;
+          break;
+        }
+        double rho[3];
+        Robust(r.loss.get(), s, rho);
+        group.jtj.triangularView<Eigen::Upper>() += rho[1] * jtj;
+        group.jtr += rho[1] * jtr;
+        group.cost += 0.5 * rho[0];
+      }
+    }
+    triplets.clear();
+    gradient.setZero(size);
+    cost = 0;
+    for (const Parameter& p : parameters) {
+      for (int i = 0; i < p.tangent() && p.offset >= 0; ++i) triplets.emplace_back(p.offset + i, p.offset + i, 0.0);
+    }
+    static constexpr int kColumn[4] = {0, 6, 12, 13};
+    static constexpr int kWidth[4] = {6, 6, 1, 1};
+    for (PairGroup& group : groups) {
+      if (!group.ok) return false;
+      cost += group.cost;
+      const Eigen::Matrix<double, 14, 14> full = group.jtj.selfadjointView<Eigen::Upper>();
+      for (int a = 0; a < 4; ++a) {
+        AddGradient(group.parameters[a], group.jtr.segment(kColumn[a], kWidth[a]));
+        for (int b = 0; b < 4; ++b) {
+          AddBlock(group.parameters[a], group.parameters[b], full.block(kColumn[a], kColumn[b], kWidth[a], kWidth[b]));
+        }
+      }
+    }
+    for (size_t id : others) {
+      const Residual& r = residuals[id];
+      const int m = r.cost->num_residuals();
+      std::vector<const double*> v = Values(r);
+      std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> ambient(r.parameters.size());
+      std::vector<double*> jacobians(r.parameters.size());
+      for (size_t k = 0; k < r.parameters.size(); ++k) {
+        ambient[k].resize(m, parameters[r.parameters[k]].ambient());
+        jacobians[k] = ambient[k].data();
+      }
+      Eigen::VectorXd e(m);
+      if (!r.cost->Evaluate(v.data(), e.data(), jacobians.data())) return false;
+      double rho[3];
+      Robust(r.loss.get(), e.squaredNorm(), rho);
+      cost += 0.5 * rho[0];
+      std::vector<Eigen::MatrixXd> tangent(r.parameters.size());
+      for (size_t k = 0; k < r.parameters.size(); ++k) {
+        const Parameter& p = parameters[r.parameters[k]];
+        if (p.pose) {
+          Eigen::Matrix<double, 7, 6, Eigen::RowMajor> plus;
+          CamFromWorldManifold().PlusJacobian(p.values, plus.data());
+          tangent[k] = ambient[k] * plus;
+        } else {
+          tangent[k] = ambient[k];
+        }
+      }
+      for (size_t a = 0; a < r.parameters.size(); ++a) {
+        AddGradient(r.parameters[a], rho[1] * tangent[a].transpose() * e);
+        for (size_t b = 0; b < r.parameters.size(); ++b) {
+          AddBlock(r.parameters[a], r.parameters[b], rho[1] * tangent[a].transpose() * tangent[b]);
+        }
+      }
+    }
+    return true;
+  }
+
+  std::vector<double> Save() const {
+    std::vector<double> x;
+    for (const Parameter& p : parameters) {
+      if (p.offset >= 0) x.insert(x.end(), p.values, p.values + p.ambient());
+    }
+    return x;
+  }
+
+  void Restore(const std::vector<double>& x) {
+    size_t at = 0;
+    for (const Parameter& p : parameters) {
+      if (p.offset < 0) continue;
+      std::copy(x.begin() + at, x.begin() + at + p.ambient(), p.values);
+      at += p.ambient();
+    }
+  }
+
+  void Plus(const Eigen::VectorXd& delta) {
+    for (const Parameter& p : parameters) {
+      if (p.offset < 0) continue;
+      if (p.pose) {
+        double out[7];
+        CamFromWorldManifold().Plus(p.values, delta.data() + p.offset, out);
+        std::copy(out, out + 7, p.values);
+      } else {
+        p.values[0] += delta[p.offset];
+      }
+    }
+  }
+};
+
+DirectProblem::DirectProblem() : impl_(std::make_unique<Impl>()) {}
+DirectProblem::~DirectProblem() = default;
+
+void DirectProblem::AddParameterBlock(double* values, bool pose) {
+  if (impl_->index.count(values)) return;
+  impl_->index[values] = static_cast<int>(impl_->parameters.size());
+  Parameter p;
+  p.values = values;
+  p.pose = pose;
+  impl_->parameters.push_back(p);
+}
+
+bool DirectProblem::HasParameterBlock(const double* values) const { return impl_->index.count(values) > 0; }
+
+void DirectProblem::SetParameterBlockConstant(const double* values) {
+  impl_->parameters.at(impl_->index.at(values)).constant = true;
+}
+
+size_t DirectProblem::AddResidualBlock(ceres::CostFunction* cost, ceres::LossFunction* loss,
+                                       const std::vector<double*>& blocks) {
+  Residual r;
+  r.cost.reset(cost);
+  r.loss.reset(loss);
+  for (double* b : blocks) r.parameters.push_back(impl_->index.at(b));
+  r.photometric = dynamic_cast<const PhotometricCost*>(cost);
+  impl_->residuals.push_back(std::move(r));
+  return impl_->residuals.size() - 1;
+}
+
+void DirectProblem::RemoveResidualBlock(size_t id) { impl_->residuals.at(id).removed = true; }
+
+double DirectProblem::ResidualBlockCost(size_t id) const {
+  double c = 0;
+  return impl_->BlockCost(impl_->residuals.at(id), &c) ? c : std::numeric_limits<double>::infinity();
+}
+
+DirectSolverSummary DirectProblem::Solve(const DirectSolverOptions& options) {
+  Impl& s = *impl_;
+  s.size = 0;
+  for (Parameter& p : s.parameters) {
+    p.offset = p.constant ? -1 : s.size;
+    if (!p.constant) s.size += p.tangent();
+  }
+  s.groups.clear();
+  s.others.clear();
+  std::map<std::array<int, 4>, size_t> group_of;
+  for (size_t id = 0; id < s.residuals.size(); ++id) {
+    const Residual& r = s.residuals[id];
+    if (r.removed) continue;
+    if (r.photometric == nullptr) {
+      s.others.push_back(id);
+      continue;
+    }
+    const std::array<int, 4> key = {r.parameters[0], r.parameters[1], r.parameters[2], r.parameters[3]};
+    auto [it, added] = group_of.emplace(key, s.groups.size());
+    if (added) s.groups.push_back(PairGroup{key, {}, {}, {}, 0, true});
+    s.groups[it->second].residuals.push_back(id);
+  }
+
+  DirectSolverSummary summary;
+  if (!s.Linearize()) {
+    s.Evaluate(&summary.initial_cost);
+    summary.final_cost = summary.initial_cost;
+    return summary;
+  }
+  summary.initial_cost = summary.final_cost = s.cost;
+  if (s.size == 0) return summary;
+
+  Eigen::SparseMatrix<double> h(s.size, s.size);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
+  bool analysed = false;
+  double radius = options.initial_radius, decrease_factor = 2.0;
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    if (s.gradient.lpNorm<Eigen::Infinity>() <= options.gradient_tolerance) break;
+    h.setFromTriplets(s.triplets.begin(), s.triplets.end());
+    const Eigen::VectorXd diagonal = h.diagonal();
+    Eigen::SparseMatrix<double> damped = h;
+    for (int i = 0; i < s.size; ++i) damped.coeffRef(i, i) += std::clamp(diagonal[i], 1e-6, 1e32) / radius;
+    if (!analysed) ldlt.analyzePattern(damped), analysed = true;
+    ldlt.factorize(damped);
+    ++summary.iterations;
+    Eigen::VectorXd delta;
+    bool solved = ldlt.info() == Eigen::Success;
+    if (solved) {
+      delta = ldlt.solve(-s.gradient);
+      solved = delta.allFinite();
+    }
+    double model_decrease = 0;
+    std::vector<double> saved;
+    double new_cost = 0;
+    bool evaluated = false;
+    if (solved) {
+      saved = s.Save();
+      const double x_norm = Eigen::Map<const Eigen::VectorXd>(saved.data(), saved.size()).norm();
+      if (delta.norm() <= options.parameter_tolerance * (x_norm + options.parameter_tolerance)) break;
+      model_decrease = -(s.gradient.dot(delta) + 0.5 * delta.dot(h.selfadjointView<Eigen::Lower>() * delta));
+      s.Plus(delta);
+      evaluated = s.Evaluate(&new_cost);
+    }
+    const double gain = evaluated && model_decrease > 0 ? (s.cost - new_cost) / model_decrease : -1.0;
+    if (gain > 1e-3) {
+      const double relative = (s.cost - new_cost) / std::max(s.cost, 1e-300);
+      ++summary.successful_steps;
+      radius = std::min(1e16, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3)));
+      decrease_factor = 2.0;
+      if (!s.Linearize()) break;  // cannot happen: the values were just evaluated
+      summary.final_cost = s.cost;
+      if (relative <= options.function_tolerance) break;
+    } else {
+      if (!saved.empty()) s.Restore(saved);
+      radius /= decrease_factor;
+      decrease_factor *= 2.0;
+      if (radius < 1e-32) break;
+    }
+  }
+  summary.final_cost = s.cost;
+  return summary;
+}
+
+}  // namespace lvba

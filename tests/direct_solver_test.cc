@@ -1,0 +1,132 @@
+// The direct normal-equation LM (visual/direct_solver.h) against Ceres: the same optimum on a
+// generic least-squares problem, on pose priors, and on a photometric BA of a simulated street.
+
+#include <gtest/gtest.h>
+
+#include <ceres/ceres.h>
+
+#include <cmath>
+#include <random>
+
+#include "geometry/rigid3.h"
+#include "pipeline/lidar_stage.h"
+#include "pipeline/visual_stage.h"
+#include "support/simulated_dataset.h"
+#include "support/temp_dir.h"
+#include "visual/direct_solver.h"
+#include "visual/photometric_cost.h"
+#include "visual/pose_manifold.h"
+#include "visual/pose_prior.h"
+
+namespace lvba {
+namespace {
+
+struct ExponentialResidual {
+  ExponentialResidual(double x, double y) : x(x), y(y) {}
+  template <typename T>
+  bool operator()(const T* m, const T* c, T* r) const {
+    r[0] = y - exp(m[0] * x + c[0]);
+    return true;
+  }
+  double x, y;
+};
+
+TEST(DirectSolver, FitsACurveToTheSameOptimumAsCeresWithARobustLoss) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0, 0.05);
+  std::vector<std::pair<double, double>> data;
+  for (int k = 0; k < 60; ++k) {
+    const double x = k / 20.0;
+    data.push_back({x, std::exp(0.3 * x + 0.1) + noise(rng) + (k % 17 == 0 ? 3.0 : 0.0)});  // a few outliers
+  }
+  double m_direct = 0, c_direct = 0, m_ceres = 0, c_ceres = 0;
+  DirectProblem direct;
+  ceres::Problem problem;
+  direct.AddParameterBlock(&m_direct, false);
+  direct.AddParameterBlock(&c_direct, false);
+  for (const auto& [x, y] : data) {
+    using Cost = ceres::AutoDiffCostFunction<ExponentialResidual, 1, 1, 1>;
+    direct.AddResidualBlock(new Cost(new ExponentialResidual(x, y)), new ceres::HuberLoss(0.1), {&m_direct, &c_direct});
+    problem.AddResidualBlock(new Cost(new ExponentialResidual(x, y)), new ceres::HuberLoss(0.1), &m_ceres, &c_ceres);
+  }
+  DirectSolverOptions options;
+  options.max_iterations = 100;
+  options.function_tolerance = 1e-14;
+  const DirectSolverSummary summary = direct.Solve(options);
+  ceres::Solver::Options ceres_options;
+  ceres_options.function_tolerance = 1e-14;
+  ceres_options.max_num_iterations = 100;
+  ceres::Solver::Summary ceres_summary;
+  ceres::Solve(ceres_options, &problem, &ceres_summary);
+  EXPECT_NEAR(m_direct, m_ceres, 1e-6);
+  EXPECT_NEAR(c_direct, c_ceres, 1e-6);
+  EXPECT_NEAR(m_direct, 0.3, 0.03);  // and it is the right curve, outliers down-weighted
+  EXPECT_NEAR(summary.final_cost, ceres_summary.final_cost, 1e-9 * (1 + ceres_summary.final_cost));
+  EXPECT_LT(summary.final_cost, summary.initial_cost);
+}
+
+TEST(DirectSolver, PosePriorsOnTheManifoldPullEveryPoseOntoItsPriorAndHoldConstants) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  std::vector<Rigid3d> priors;
+  std::vector<std::array<double, 7>> poses(4);
+  std::array<double, 7> correction;
+  PoseToBlock(Rigid3d(), correction.data());
+  DirectProblem problem;
+  for (int i = 0; i < 4; ++i) {
+    const Rigid3d prior(Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * n(rng), Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized())),
+                        Eigen::Vector3d(n(rng), n(rng), n(rng)));
+    priors.push_back(prior);
+    // Start 0.3 rad and 0.5 m off.
+    const Rigid3d start = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY())), Eigen::Vector3d(0.5, 0, 0)) * prior;
+    PoseToBlock(start, poses[i].data());
+    problem.AddParameterBlock(poses[i].data(), true);
+  }
+  problem.AddParameterBlock(correction.data(), true);
+  problem.SetParameterBlockConstant(correction.data());
+  problem.SetParameterBlockConstant(poses[3].data());
+  for (int i = 0; i < 4; ++i) {
+    problem.AddResidualBlock(MakeCorrectedPosePriorCost(priors[i], 0.01, 0.01), nullptr, {poses[i].data(), correction.data()});
+  }
+  const std::array<double, 7> held = poses[3];
+  problem.Solve(DirectSolverOptions());
+  for (int i = 0; i < 3; ++i) {
+    const Rigid3d solved = BlockToPose(poses[i].data());
+    EXPECT_LT(TranslationDifference(solved.Inverse(), priors[i].Inverse()), 1e-8) << i;
+    EXPECT_LT(RotationDifferenceDeg(solved.rotation, priors[i].rotation), 1e-6) << i;
+  }
+  EXPECT_EQ(poses[3], held);
+}
+
+// One photometric solve (one level, one outer iteration) of a simulated street, with each solver.
+TEST(DirectSolver, PhotometricBundleAdjustmentReachesCeresOptimum) {
+  testing::TempDir dir;
+  SimulatorOptions sim = testing::SmallStreet(4, 0.03, 0.3);
+  sim.frames = 10;
+  const Dataset dataset = testing::SimulateAndLoadAllFrames(sim, dir / "sim");
+  LidarStageOptions lo;
+  lo.skip_ba = true;
+  const LidarStageResult lidar = RunLidarStage(dataset, lo);
+  VisualBAOptions options;
+  options.pyramid_levels = 2;
+  options.outer_iterations = 1;
+  options.max_lm_iterations = 200;
+  options.function_tolerance = 1e-13;
+  options.solver = "ceres";
+  const VisualStageResult ceres_result = RunVisualStage(dataset, lidar, options);
+  options.solver = "direct";
+  const VisualStageResult direct = RunVisualStage(dataset, lidar, options);
+  ASSERT_EQ(direct.world_from_cam.size(), ceres_result.world_from_cam.size());
+  EXPECT_EQ(direct.ba.residual_blocks, ceres_result.ba.residual_blocks);
+  for (size_t i = 0; i < direct.world_from_cam.size(); ++i) {
+    EXPECT_LT(TranslationDifference(direct.world_from_cam[i], ceres_result.world_from_cam[i]), 1e-4) << i;
+    EXPECT_LT(RotationDifferenceDeg(direct.world_from_cam[i].rotation, ceres_result.world_from_cam[i].rotation), 1e-3) << i;
+    EXPECT_NEAR(direct.exposures[i], ceres_result.exposures[i], 1e-4) << i;
+  }
+  EXPECT_NEAR(direct.ba.final_cost, ceres_result.ba.final_cost, 1e-6 * ceres_result.ba.final_cost);
+  // Both moved the cameras: the test compares two solves, not two starts.
+  EXPECT_GT(TranslationDifference(direct.world_from_cam[5], dataset.camera_frames[5].world_from_cam), 1e-3);
+}
+
+}  // namespace
+}  // namespace lvba
