@@ -45,8 +45,11 @@ void Assemble(const std::vector<PlaneVoxel>& voxels, const std::vector<Rigid3d>&
     costs[t] += d.cost;
     for (size_t a = 0; a < voxel.scans.size(); ++a) {
       gs[t].segment<6>(6 * voxel.scans[a]) += d.gradient[a];
-      for (size_t b = 0; b < voxel.scans.size(); ++b) {
-        hs[t].block<6, 6>(6 * voxel.scans[a], 6 * voxel.scans[b]) += d.hessian[a][b];
+      // Block (b, a) is exactly the transpose of block (a, b): each is formed once.
+      for (size_t b = a; b < voxel.scans.size(); ++b) {
+        const Eigen::Matrix<double, 6, 6> block = d.HessianBlock(a, b);
+        hs[t].block<6, 6>(6 * voxel.scans[a], 6 * voxel.scans[b]) += block;
+        if (b != a) hs[t].block<6, 6>(6 * voxel.scans[b], 6 * voxel.scans[a]) += block.transpose();
       }
     }
   }

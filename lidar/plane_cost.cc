@@ -42,9 +42,10 @@ PlaneCostDerivatives PlaneCostWithDerivatives(const std::vector<PointCluster>& w
   PlaneCostDerivatives out;
   out.cost = n * std::max(0.0, lambda[0]);
   out.gradient.assign(m, Eigen::Matrix<double, 6, 1>::Zero());
-  out.hessian.assign(m, std::vector<Eigen::Matrix<double, 6, 6>>(m, Eigen::Matrix<double, 6, 6>::Zero()));
+  out.own.resize(m);
+  out.b.resize(m), out.g1.resize(m), out.g2.resize(m);
+  out.n = n;
   const Eigen::Matrix3d ux = SkewSymmetric(u);
-  std::vector<Eigen::Matrix<double, 6, 1>> b(m), g1(m), g2(m);
   for (size_t j = 0; j < m; ++j) {
     const PointCluster& c = world_clusters[j];
     const Eigen::Matrix3d centred = c.p - c.s * mu.transpose();  // P_j - S_j mu^T
@@ -60,25 +61,26 @@ PlaneCostDerivatives PlaneCostWithDerivatives(const std::vector<PointCluster>& w
     own.bottomRightCorner<3, 3>() = c.n * u * u.transpose();
     const Eigen::Matrix3d uv = u * v.transpose();
     own.topLeftCorner<3, 3>() += 0.5 * (uv + uv.transpose()) - u.dot(v) * Eigen::Matrix3d::Identity();
-    out.hessian[j][j] += 2.0 * own;  // N * 2 * (1/N) * own
-    b[j] << su, c.n * u;
+    out.own[j] = 2.0 * own;  // N * 2 * (1/N) * own
+    out.b[j] << su, c.n * u;
     for (int k = 1; k <= 2; ++k) {
       const Eigen::Vector3d uk = eig.eigenvectors().col(k);
-      Eigen::Matrix<double, 6, 1>& g = k == 1 ? g1[j] : g2[j];
+      Eigen::Matrix<double, 6, 1>& g = k == 1 ? out.g1[j] : out.g2[j];
       g << v.cross(uk) + (centred * uk).cross(u), s * uk + uk.dot(c.s - c.n * mu) * u;
     }
   }
-  // Coupling between scans: the mean's motion and the eigenvector rotation.
-  const double w1 = lambda[0] - lambda[1], w2 = lambda[0] - lambda[2];
-  for (size_t a = 0; a < m; ++a) {
-    for (size_t c = 0; c < m; ++c) {
-      Eigen::Matrix<double, 6, 6> coupling = -b[a] * b[c].transpose();
-      if (std::abs(w1) > 1e-15) coupling += g1[a] * g1[c].transpose() / w1;
-      if (std::abs(w2) > 1e-15) coupling += g2[a] * g2[c].transpose() / w2;
-      out.hessian[a][c] += (2.0 / n) * coupling;  // N * 2 * (1/N^2) * coupling
-    }
-  }
+  // Coupling between scans: the mean's motion and the eigenvector rotation (HessianBlock).
+  out.w1 = lambda[0] - lambda[1], out.w2 = lambda[0] - lambda[2];
   return out;
+}
+
+Eigen::Matrix<double, 6, 6> PlaneCostDerivatives::HessianBlock(size_t a, size_t c) const {
+  Eigen::Matrix<double, 6, 6> coupling = -b[a] * b[c].transpose();
+  if (std::abs(w1) > 1e-15) coupling += g1[a] * g1[c].transpose() / w1;
+  if (std::abs(w2) > 1e-15) coupling += g2[a] * g2[c].transpose() / w2;
+  coupling *= 2.0 / n;  // N * 2 * (1/N^2) * coupling
+  if (a == c) coupling += own[a];
+  return coupling;
 }
 
 }  // namespace lvba

@@ -19,8 +19,14 @@ namespace lvba {
 struct PlaneCostDerivatives {
   double cost = 0;
   std::vector<Eigen::Matrix<double, 6, 1>> gradient;  // per scan in the voxel
-  // hessian[a][b]: 6x6 block between the voxel's scans a and b.
-  std::vector<std::vector<Eigen::Matrix<double, 6, 6>>> hessian;
+  // The 6x6 Hessian block between the voxel's scans a and b. The Hessian is block-diagonal plus
+  // rank 3 (the mean's motion and the two eigenvector-rotation terms), so it is kept in that form
+  // and blocks are formed on demand: a voxel seen by m scans would otherwise allocate m^2 blocks.
+  Eigen::Matrix<double, 6, 6> HessianBlock(size_t a, size_t b) const;
+
+  std::vector<Eigen::Matrix<double, 6, 6>> own;        // block-diagonal part, per scan
+  std::vector<Eigen::Matrix<double, 6, 1>> b, g1, g2;  // rank-3 part: -b b^T + g1 g1^T / w1 + g2 g2^T / w2
+  double w1 = 0, w2 = 0, n = 0;
 };
 
 // Cost only.

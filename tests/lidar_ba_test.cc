@@ -88,7 +88,7 @@ TEST(PlaneCost, GradientAndHessianMatchNumericDifferences) {
         a[x] = h2;
         b[y] = h2;
         const double numeric_h = (f(a + b) - f(a - b) - f(b - a) + f(-a - b)) / (4 * h2 * h2);
-        const double analytic = d.hessian[x / 6][y / 6](x % 6, y % 6);
+        const double analytic = d.HessianBlock(x / 6, y / 6)(x % 6, y % 6);
         EXPECT_NEAR(analytic, numeric_h, 2e-3 * (1 + std::abs(numeric_h))) << "trial " << trial << " H " << x << "," << y;
       }
     }

@@ -22,29 +22,36 @@ Camera TestCamera(int w, int h) {
   return c;
 }
 
-void BM_PhotometricResidualAndJacobian(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const Camera camera = TestCamera(640, 480);
+// One reference patch of n x n pixels on a plane 8 m ahead, a random target image.
+struct PhotometricSetup {
+  Camera camera = TestCamera(640, 480);
   FloatImage target;
-  target.width = 640, target.height = 480;
-  target.rgb.resize(size_t(640) * 480 * 3);
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<float> u(0, 255);
-  for (float& v : target.rgb) v = u(rng);
   ReferencePatch patch;
-  patch.point = Eigen::Vector3d(0.1, -0.2, 8.0);
-  patch.normal = Eigen::Vector3d(0.1, 0.0, -1.0).normalized();
-  const Eigen::Vector2d centre = camera.ImgFromCam(patch.point);
-  for (int dy = -n / 2; dy <= n / 2; ++dy)
-    for (int dx = -n / 2; dx <= n / 2; ++dx) {
-      patch.rays.push_back(camera.CamFromImg(centre + Eigen::Vector2d(dx, dy)));
-      patch.colors.push_back(Eigen::Vector3d(100, 120, 140));
-    }
-  const PhotometricCost cost(&patch, &target, &camera, 0, 2.0);
   double ref[7], tgt[7], eps_r = 1.0, eps_t = 1.1;
-  PoseToBlock(Rigid3d(), ref);
-  PoseToBlock(Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY())), Eigen::Vector3d(0.3, 0, 0.2)), tgt);
-  const double* params[4] = {ref, tgt, &eps_r, &eps_t};
+  explicit PhotometricSetup(int n) {
+    target.width = 640, target.height = 480;
+    target.rgb.resize(size_t(640) * 480 * 3);
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<float> u(0, 255);
+    for (float& v : target.rgb) v = u(rng);
+    patch.point = Eigen::Vector3d(0.1, -0.2, 8.0);
+    patch.normal = Eigen::Vector3d(0.1, 0.0, -1.0).normalized();
+    const Eigen::Vector2d centre = camera.ImgFromCam(patch.point);
+    for (int dy = -n / 2; dy <= n / 2; ++dy)
+      for (int dx = -n / 2; dx <= n / 2; ++dx) {
+        patch.rays.push_back(camera.CamFromImg(centre + Eigen::Vector2d(dx, dy)));
+        patch.colors.push_back(Eigen::Vector3d(100, 120, 140));
+      }
+    PoseToBlock(Rigid3d(), ref);
+    PoseToBlock(Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY())), Eigen::Vector3d(0.3, 0, 0.2)), tgt);
+  }
+};
+
+// Ceres' path: residuals and the ambient Jacobian rows.
+void BM_PhotometricResidualAndJacobian(benchmark::State& state) {
+  PhotometricSetup s(static_cast<int>(state.range(0)));
+  const PhotometricCost cost(&s.patch, &s.target, &s.camera, 0, 2.0);
+  const double* params[4] = {s.ref, s.tgt, &s.eps_r, &s.eps_t};
   std::vector<double> residuals(cost.num_residuals());
   std::vector<double> j0(7 * residuals.size()), j1(7 * residuals.size()), j2(residuals.size()), j3(residuals.size());
   double* jacobians[4] = {j0.data(), j1.data(), j2.data(), j3.data()};
@@ -56,6 +63,36 @@ void BM_PhotometricResidualAndJacobian(benchmark::State& state) {
   state.counters["residuals"] = double(residuals.size());
 }
 BENCHMARK(BM_PhotometricResidualAndJacobian)->Arg(3)->Arg(5)->Arg(7)->Arg(9);
+
+// The direct solver's linearisation of one block: its 14 x 14 normal equations.
+void BM_PhotometricNormalEquations(benchmark::State& state) {
+  PhotometricSetup s(static_cast<int>(state.range(0)));
+  const PhotometricCost cost(&s.patch, &s.target, &s.camera, 0, 2.0);
+  const double* params[4] = {s.ref, s.tgt, &s.eps_r, &s.eps_t};
+  PhotometricCost::Matrix14 jtj;
+  PhotometricCost::Vector14 jtr;
+  double squared_norm = 0;
+  for (auto _ : state) {
+    cost.NormalEquations(params, &jtj, &jtr, &squared_norm);
+    benchmark::DoNotOptimize(jtj.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PhotometricNormalEquations)->Arg(5)->Arg(7);
+
+// The direct solver's trial-step cost: residuals only.
+void BM_PhotometricResidualOnly(benchmark::State& state) {
+  PhotometricSetup s(static_cast<int>(state.range(0)));
+  const PhotometricCost cost(&s.patch, &s.target, &s.camera, 0, 2.0);
+  const double* params[4] = {s.ref, s.tgt, &s.eps_r, &s.eps_t};
+  std::vector<double> residuals(cost.num_residuals());
+  for (auto _ : state) {
+    cost.Evaluate(params, residuals.data(), nullptr);
+    benchmark::DoNotOptimize(residuals.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PhotometricResidualOnly)->Arg(5)->Arg(7);
 
 void BM_PlaneCostAndHessian(benchmark::State& state) {
   const int scans = static_cast<int>(state.range(0));

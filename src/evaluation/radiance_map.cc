@@ -59,21 +59,31 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
     }
     progress.Tick();
   }
-  // Merge in scan order so sums, and so the map, do not depend on the thread schedule.
+  // Merge in scan order so sums, and so the map, do not depend on the thread schedule. The voxels
+  // are split into shards by key, one hash map each, merged in parallel: every voxel still sums its
+  // points in scan order, and the shards' voxels are sorted together after.
   struct Accumulator {
     Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), radiance = Eigen::Vector3d::Zero();
     int count = 0;
   };
-  std::unordered_map<VoxelKey, Accumulator, VoxelKeyHash> voxels;
-  for (const auto& points : per_scan) {
-    for (const ColouredPoint& p : points) {
-      Accumulator& a = voxels[p.key];
-      a.xyz += p.xyz;
-      a.radiance += p.radiance;
-      ++a.count;
+  constexpr int kShards = 16;
+  std::vector<std::vector<std::pair<VoxelKey, Accumulator>>> shards(kShards);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int shard = 0; shard < kShards; ++shard) {
+    std::unordered_map<VoxelKey, Accumulator, VoxelKeyHash> voxels;
+    for (const auto& points : per_scan) {
+      for (const ColouredPoint& p : points) {
+        if (static_cast<int>(VoxelKeyHash()(p.key) % kShards) != shard) continue;
+        Accumulator& a = voxels[p.key];
+        a.xyz += p.xyz;
+        a.radiance += p.radiance;
+        ++a.count;
+      }
     }
+    shards[shard].assign(voxels.begin(), voxels.end());
   }
-  std::vector<std::pair<VoxelKey, Accumulator>> sorted(voxels.begin(), voxels.end());
+  std::vector<std::pair<VoxelKey, Accumulator>> sorted;
+  for (const auto& shard : shards) sorted.insert(sorted.end(), shard.begin(), shard.end());
   std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   RadianceMap map;
   map.xyz.reserve(sorted.size());

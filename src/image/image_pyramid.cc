@@ -7,24 +7,6 @@
 
 namespace lvba {
 
-bool FloatImage::Sample(double x, double y, Eigen::Vector3d* value, Eigen::Vector3d* dx, Eigen::Vector3d* dy) const {
-  const double u = x - 0.5, v = y - 0.5;
-  if (!(u >= 0) || !(v >= 0) || u >= width - 1 || v >= height - 1) return false;
-  const int x0 = static_cast<int>(u), y0 = static_cast<int>(v);
-  const double ax = u - x0, ay = v - y0;
-  const float* a = &rgb[(size_t(y0) * width + x0) * 3];
-  const float* b = a + 3;
-  const float* c = a + size_t(width) * 3;
-  const float* d = c + 3;
-  for (int k = 0; k < 3; ++k) {
-    const double top = a[k] + ax * (b[k] - a[k]), bottom = c[k] + ax * (d[k] - c[k]);
-    (*value)[k] = top + ay * (bottom - top);
-    if (dx != nullptr) (*dx)[k] = (1 - ay) * (b[k] - a[k]) + ay * (d[k] - c[k]);
-    if (dy != nullptr) (*dy)[k] = bottom - top;
-  }
-  return true;
-}
-
 ImagePyramid::ImagePyramid(const ImageRgb8& image, int levels, double blur_sigma) {
   FloatImage base;
   base.width = image.width;

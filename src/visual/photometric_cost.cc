@@ -1,5 +1,6 @@
 #include "visual/photometric_cost.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "visual/pose_manifold.h"
@@ -18,41 +19,70 @@ Rigid3d BlockToPose(const double* b) {
 
 PatchWarp::PatchWarp(const ReferencePatch& patch, const Rigid3d& ref_from_world, const Rigid3d& target_from_world,
                      const Camera& camera, int level)
-    : patch_(patch),
-      camera_(camera),
-      target_from_world_(target_from_world),
-      r_ref_t_(ref_from_world.rotation.toRotationMatrix().transpose()),
-      r_target_(target_from_world.rotation.toRotationMatrix()),
-      centre_(-(r_ref_t_ * ref_from_world.translation)),
-      scale_(1.0 / std::pow(2.0, level)) {}
+    : patch_(patch), camera_(camera), scale_(1.0 / std::pow(2.0, level)) {
+  const Eigen::Matrix3d r_ref = ref_from_world.rotation.toRotationMatrix();
+  const Eigen::Matrix3d r_target = target_from_world.rotation.toRotationMatrix();
+  const Eigen::Vector3d centre = -(r_ref.transpose() * ref_from_world.translation);
+  q_ = r_target * r_ref.transpose();
+  w_ = r_ref * patch.normal;
+  b_ = r_target * centre + target_from_world.translation;
+  k_ = patch.normal.dot(patch.point - centre);
+  pinhole_ = camera.model_id == CameraModelId::kPinhole || camera.model_id == CameraModelId::kSimplePinhole;
+  if (pinhole_) {
+    const OpenCVParams c = ToOpenCVParams(camera.model_id, camera.params);
+    fx_ = c.fx * scale_, fy_ = c.fy * scale_, cx_ = c.cx * scale_, cy_ = c.cy * scale_;
+  }
+}
+
+bool PatchWarp::Project(const Eigen::Vector3d& x, bool with_d_proj, Pixel* out) const {
+  out->nd = w_.dot(x);
+  if (std::abs(out->nd) < 1e-9) return false;
+  out->s = k_ / out->nd;  // ray length to the plane, in units of the world direction R_r^T x
+  if (!(out->s > 0)) return false;
+  out->qx = q_ * x;
+  out->in_target = b_ + out->s * out->qx;
+  const Eigen::Vector3d& xt = out->in_target;
+  if (xt.z() < 1e-3) return false;
+  if (pinhole_) {
+    const double inv_z = 1.0 / xt.z();
+    const double u = xt.x() * inv_z, v = xt.y() * inv_z;
+    out->pixel = Eigen::Vector2d(fx_ * u + cx_, fy_ * v + cy_);
+    if (with_d_proj) out->d_proj << fx_ * inv_z, 0, -fx_ * u * inv_z, 0, fy_ * inv_z, -fy_ * v * inv_z;
+  } else {
+    out->pixel = camera_.ImgFromCam(xt, with_d_proj ? &out->d_proj : nullptr) * scale_;
+    if (with_d_proj) out->d_proj *= scale_;
+  }
+  return true;
+}
+
+// Target: X_t <- Exp(phi) X_t + rho, so d X_t = [-[X_t]x, I].
+// Reference: the ray (centre c, direction d) moves; the hit X = c + s d on the fixed plane has
+// dX/dc = M and dX/dd = s M with M = I - d n^T / (n^T d). Under the left perturbation of
+// ref_from_world, dc = -R^T rho and dd = R^T [x]x phi. In the target frame
+// R_t M R^T = Q - Q x w^T / nd =: A, so d X_t = [s A [x]x, -A].
+Eigen::Matrix<double, 2, 12> PatchWarp::Jacobian(const Eigen::Vector3d& x, const Pixel& p) const {
+  Eigen::Matrix<double, 2, 12> j;
+  const Eigen::Matrix<double, 2, 3> b = p.d_proj * q_ - ((p.d_proj * p.qx) / p.nd) * w_.transpose();  // d_proj A
+  for (int row = 0; row < 2; ++row) {
+    // A row r of B times [x]x is (r x x)^T.
+    j.block<1, 3>(row, 0) = p.s * Eigen::Vector3d(b.row(row).transpose()).cross(x).transpose();
+  }
+  j.block<2, 3>(0, 3) = -b;
+  j.block<2, 3>(0, 6) = -p.d_proj * SkewSymmetric(p.in_target);
+  j.block<2, 3>(0, 9) = p.d_proj;
+  return j;
+}
 
 bool PatchWarp::Warp(size_t i, Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 6>* d_ref,
                      Eigen::Matrix<double, 2, 6>* d_target) const {
-  const Eigen::Vector3d& x = patch_.rays[i];
-  const Eigen::Vector3d d = r_ref_t_ * x;
-  const double nd = patch_.normal.dot(d);
-  if (std::abs(nd) < 1e-9) return false;
-  const double s = patch_.normal.dot(patch_.point - centre_) / nd;
-  if (!(s > 0)) return false;
-  const Eigen::Vector3d world = centre_ + s * d;
-  const Eigen::Vector3d in_target = target_from_world_ * world;
-  if (in_target.z() < 1e-3) return false;
-  Eigen::Matrix<double, 2, 3> d_proj;
-  *pixel = camera_.ImgFromCam(in_target, &d_proj) * scale_;
-  d_proj *= scale_;
-  if (d_target != nullptr) {
-    // Target: X_t <- Exp(phi) X_t + rho.
-    d_target->leftCols<3>() = -d_proj * SkewSymmetric(in_target);
-    d_target->rightCols<3>() = d_proj;
-  }
-  if (d_ref != nullptr) {
-    // Reference: the ray (centre c, direction d) moves; the hit X = c + s d on the fixed plane has
-    // dX/dc = M and dX/dd = s M with M = I - d n^T / (n^T d). Under the left perturbation of
-    // ref_from_world, dc = -R^T rho and dd = R^T [x]x phi.
-    const Eigen::Matrix3d m = Eigen::Matrix3d::Identity() - d * patch_.normal.transpose() / nd;
-    const Eigen::Matrix<double, 2, 3> d_world_m = d_proj * r_target_ * m;
-    d_ref->leftCols<3>() = s * d_world_m * r_ref_t_ * SkewSymmetric(x);
-    d_ref->rightCols<3>() = -d_world_m * r_ref_t_;
+  Pixel p;
+  const bool jacobians = d_ref != nullptr || d_target != nullptr;
+  if (!Project(patch_.rays[i], jacobians, &p)) return false;
+  *pixel = p.pixel;
+  if (jacobians) {
+    const Eigen::Matrix<double, 2, 12> j = Jacobian(patch_.rays[i], p);
+    if (d_ref != nullptr) *d_ref = j.leftCols<6>();
+    if (d_target != nullptr) *d_target = j.rightCols<6>();
   }
   return true;
 }
@@ -80,12 +110,11 @@ PhotometricCost::PhotometricCost(const ReferencePatch* patch, const FloatImage* 
   *mutable_parameter_block_sizes() = {7, 7, 1, 1};
 }
 
-// One pass over the patch. For each pixel i that lands inside the target, `pixel_sink(i, r, g, jw,
-// d_eps_ref, d_eps_target)` gets its three residuals r, the weighted image gradient g (3 x 2, one
-// row per channel) and the warp's tangent Jacobian jw (2 x 12: reference pose, target pose), so
-// that a residual row's pose Jacobian is g.row(c) * jw; pixels outside give zero residuals and no
-// call. Everything is on the stack: this runs once per residual block and LM iteration, the hot
-// loop of the visual BA.
+// One pass over the patch. For each pixel i that lands inside the target, `pixel_sink(warp, i, p,
+// r, g, d_eps_ref, d_eps_target)` gets the projected pixel p, its three residuals r and the weighted
+// image gradient g (3 x 2, one row per channel), so that a residual row's pose Jacobian is
+// g.row(c) * warp.Jacobian(ray, p); pixels outside give zero residuals and no call. Everything is
+// on the stack: this runs once per residual block and LM iteration, the hot loop of the visual BA.
 template <typename PixelSink>
 void PhotometricCost::EvaluatePixels(double const* const* parameters, double* residuals, bool jacobians,
                                      PixelSink&& pixel_sink) const {
@@ -97,14 +126,12 @@ void PhotometricCost::EvaluatePixels(double const* const* parameters, double* re
   const double dw_r = weighted_ ? inv_sigma_ * std::pow(a, -1.5) / (eps_r * eps_r * eps_r) : 0.0;
   const double dw_t = weighted_ ? inv_sigma_ * std::pow(a, -1.5) / (eps_t * eps_t * eps_t) : 0.0;
   const PatchWarp warp(*patch_, ref, target, *camera_, level_);
-  Eigen::Matrix<double, 2, 12> jw;
-  Eigen::Matrix<double, 2, 6> j_ref, j_target;
+  PatchWarp::Pixel p;
   for (size_t i = 0; i < patch_->rays.size(); ++i) {
-    Eigen::Vector2d u;
     Eigen::Vector3d value, gx, gy;
     double* r = residuals + 3 * i;
-    if (!warp.Warp(i, &u, jacobians ? &j_ref : nullptr, jacobians ? &j_target : nullptr) ||
-        !target_->Sample(u.x(), u.y(), &value, &gx, &gy)) {
+    if (!warp.Project(patch_->rays[i], jacobians, &p) ||
+        !target_->Sample(p.pixel.x(), p.pixel.y(), &value, jacobians ? &gx : nullptr, jacobians ? &gy : nullptr)) {
       r[0] = r[1] = r[2] = 0;
       continue;
     }
@@ -113,13 +140,12 @@ void PhotometricCost::EvaluatePixels(double const* const* parameters, double* re
     Eigen::Map<Eigen::Vector3d> pixel_residuals(r);
     pixel_residuals = w * e;
     if (!jacobians) continue;
-    jw << j_ref, j_target;
     Eigen::Matrix<double, 3, 2> g;
     g << gx, gy;
     g *= w / eps_t;
     const Eigen::Vector3d d_eps_r = dw_r * e + (w / (eps_r * eps_r)) * color;
     const Eigen::Vector3d d_eps_t = dw_t * e - (w / (eps_t * eps_t)) * value;
-    pixel_sink(i, Eigen::Map<const Eigen::Vector3d>(r), g, jw, d_eps_r, d_eps_t);
+    pixel_sink(warp, i, p, Eigen::Map<const Eigen::Vector3d>(r), g, d_eps_r, d_eps_t);
   }
 }
 
@@ -129,15 +155,17 @@ template <typename RowSink>
 void PhotometricCost::EvaluateRows(double const* const* parameters, double* residuals, bool jacobians,
                                    RowSink&& row_sink) const {
   if (!jacobians) {
-    EvaluatePixels(parameters, residuals, false, [](size_t, const auto&, const auto&, const auto&, const auto&, const auto&) {});
+    EvaluatePixels(parameters, residuals, false,
+                   [](const auto&, size_t, const auto&, const auto&, const auto&, const auto&, const auto&) {});
     return;
   }
   // Zero rows first; the pixels inside the target overwrite theirs.
   const Eigen::Matrix<double, 1, 6> zero = Eigen::Matrix<double, 1, 6>::Zero();
   for (int row = 0; row < num_residuals(); ++row) row_sink(row, zero, zero, 0.0, 0.0);
   EvaluatePixels(parameters, residuals, true,
-                 [&](size_t i, const Eigen::Vector3d&, const Eigen::Matrix<double, 3, 2>& g,
-                     const Eigen::Matrix<double, 2, 12>& jw, const Eigen::Vector3d& er, const Eigen::Vector3d& et) {
+                 [&](const PatchWarp& warp, size_t i, const PatchWarp::Pixel& p, const Eigen::Vector3d&,
+                     const Eigen::Matrix<double, 3, 2>& g, const Eigen::Vector3d& er, const Eigen::Vector3d& et) {
+                   const Eigen::Matrix<double, 2, 12> jw = warp.Jacobian(patch_->rays[i], p);
                    for (int c = 0; c < 3; ++c) {
                      const Eigen::Matrix<double, 1, 12> row = g.row(c) * jw;
                      row_sink(static_cast<int>(3 * i + c), row.leftCols<6>(), row.rightCols<6>(), er[c], et[c]);
@@ -171,15 +199,18 @@ bool PhotometricCost::NormalEquations(double const* const* parameters, Matrix14*
   thread_local std::vector<double> residuals;
   residuals.resize(num_residuals());
   // Per pixel the three channels share the warp Jacobian jw, so the pose block is jw^T S jw with
-  // S = g^T g (2 x 2): a fraction of the work of three 14-column rank updates.
+  // S = g^T g (2 x 2): a fraction of the work of three 14-column rank updates. (Taking the patch's
+  // mean jw for every pixel, as DSO does, saves a fifth of the solve but moves the optimum reached
+  // on a non-smooth cost by 0.002 deg; measured in BENCHMARKS.md.)
   Eigen::Matrix<double, 12, 12> pose = Eigen::Matrix<double, 12, 12>::Zero();
   Eigen::Matrix<double, 12, 2> pose_eps = Eigen::Matrix<double, 12, 2>::Zero();
   Eigen::Matrix2d eps = Eigen::Matrix2d::Zero();
   Eigen::Matrix<double, 12, 1> g_pose = Eigen::Matrix<double, 12, 1>::Zero();
   Eigen::Vector2d g_eps = Eigen::Vector2d::Zero();
   EvaluatePixels(parameters, residuals.data(), true,
-                 [&](size_t, const Eigen::Vector3d& r, const Eigen::Matrix<double, 3, 2>& g,
-                     const Eigen::Matrix<double, 2, 12>& jw, const Eigen::Vector3d& er, const Eigen::Vector3d& et) {
+                 [&](const PatchWarp& warp, size_t i, const PatchWarp::Pixel& p, const Eigen::Vector3d& r,
+                     const Eigen::Matrix<double, 3, 2>& g, const Eigen::Vector3d& er, const Eigen::Vector3d& et) {
+                   const Eigen::Matrix<double, 2, 12> jw = warp.Jacobian(patch_->rays[i], p);
                    Eigen::Matrix<double, 3, 2> d_eps;
                    d_eps << er, et;
                    // lazyProduct: coefficient-wise code for these small fixed sizes, not Eigen's GEMM.

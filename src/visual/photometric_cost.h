@@ -34,23 +34,40 @@ struct ReferencePatch {
   Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();  // plane, world
 };
 
-// Reference pixel ray -> target pixel at pyramid `level` through the plane, for one pose pair: the
-// rotations and the reference centre are computed once, not per pixel. Optional tangent Jacobians
-// (2 x 6) with respect to the left perturbations of the two cam_from_world poses.
+// Reference pixel ray -> target pixel at pyramid `level` through the plane, for one pose pair.
+// Optional tangent Jacobians (2 x 6) with respect to the left perturbations of the two
+// cam_from_world poses. With the reference ray x, the plane hit in the target frame is
+//   X_t = b + (k / (w . x)) Q x,   Q = R_t R_r^T, w = R_r n, b = target centre term, k = n . (p - c_r),
+// so everything but a 3 x 3 product and a division per pixel is computed once per pose pair.
 class PatchWarp {
  public:
+  // One reference ray carried onto the target, with what its Jacobians are built from.
+  struct Pixel {
+    Eigen::Vector2d pixel;                // target pixel at the level
+    Eigen::Matrix<double, 2, 3> d_proj;   // d pixel / d X_t (set when asked for)
+    Eigen::Vector3d in_target, qx;        // X_t and Q x
+    double s = 0, nd = 0;                 // k / nd and w . x
+  };
+
   PatchWarp(const ReferencePatch& patch, const Rigid3d& ref_from_world, const Rigid3d& target_from_world,
             const Camera& camera, int level);
   bool Warp(size_t i, Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 6>* d_ref = nullptr,
             Eigen::Matrix<double, 2, 6>* d_target = nullptr) const;
+  // False when the ray misses the plane or the hit is behind the target camera.
+  bool Project(const Eigen::Vector3d& ray, bool with_d_proj, Pixel* out) const;
+  // d pixel / d (reference tangent, target tangent), 2 x 12; `p` projected with d_proj.
+  Eigen::Matrix<double, 2, 12> Jacobian(const Eigen::Vector3d& ray, const Pixel& p) const;
 
  private:
   const ReferencePatch& patch_;
   const Camera& camera_;
-  Rigid3d target_from_world_;
-  Eigen::Matrix3d r_ref_t_, r_target_;
-  Eigen::Vector3d centre_;
+  Eigen::Matrix3d q_;   // R_t R_r^T
+  Eigen::Vector3d w_;   // R_r n: n . d = w . x for the world ray direction d = R_r^T x
+  Eigen::Vector3d b_;   // R_t c_r + t_t: the reference centre in the target frame
+  double k_;            // n . (p - c_r)
   double scale_;
+  bool pinhole_;        // no distortion: project inline with the level's focal lengths
+  double fx_, fy_, cx_, cy_;
 };
 
 // One pixel of PatchWarp (for tests and one-off use).
@@ -79,8 +96,7 @@ class PhotometricCost : public ceres::CostFunction {
                        Eigen::MatrixXd* d_target_pose, Eigen::VectorXd* d_eps_ref, Eigen::VectorXd* d_eps_target) const;
   // The block's Gauss-Newton terms for a solver that keeps no Jacobian (visual/direct_solver.h):
   // with J the tangent Jacobian (columns: reference pose 6, target pose 6, eps_ref, eps_target),
-  // sets jtj to J^T J, jtr to J^T r and |r|^2. False outside the
-  // exposure range, as Evaluate().
+  // sets jtj to J^T J, jtr to J^T r and |r|^2. False outside the exposure range, as Evaluate().
   using Matrix14 = Eigen::Matrix<double, 14, 14>;
   using Vector14 = Eigen::Matrix<double, 14, 1>;
   bool NormalEquations(double const* const* parameters, Matrix14* jtj, Vector14* jtr, double* squared_norm) const;
