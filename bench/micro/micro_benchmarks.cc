@@ -105,7 +105,12 @@ void BM_PlaneCostAndHessian(benchmark::State& state) {
   }
   for (auto _ : state) {
     const PlaneCostDerivatives d = PlaneCostWithDerivatives(clusters);
-    benchmark::DoNotOptimize(d.cost);
+    // Every block the LiDAR BA adds (the upper triangle; the lower one is its transpose).
+    Eigen::Matrix<double, 6, 6> sum = Eigen::Matrix<double, 6, 6>::Zero();
+    for (size_t a = 0; a < clusters.size(); ++a) {
+      for (size_t b = a; b < clusters.size(); ++b) sum += d.HessianBlock(a, b);
+    }
+    benchmark::DoNotOptimize(sum.data());
   }
   state.SetItemsProcessed(state.iterations());
 }

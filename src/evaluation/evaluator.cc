@@ -114,8 +114,9 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
   const Dataset& d = *input.dataset;
   EvaluationResult result;
   auto start = std::chrono::steady_clock::now();
-  const RadianceMap map =
-      BuildRadianceMap(d, input.world_from_lidar, input.world_from_cam, input.exposures, input.evaluated, options.map);
+  result.map = std::make_shared<const RadianceMap>(
+      BuildRadianceMap(d, input.world_from_lidar, input.world_from_cam, input.exposures, input.evaluated, options.map));
+  const RadianceMap& map = *result.map;
   result.map_points = map.Size();
   result.colourise_seconds = Seconds(start);
 

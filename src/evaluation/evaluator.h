@@ -5,6 +5,7 @@
 // exposures from the model's exposures.txt, an exposures file, or 1.
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,6 +61,9 @@ struct EvaluationResult {
   std::optional<PoseErrors> pose_errors;
   std::optional<ErrorStats> exposure_errors;
   double colourise_seconds = 0, render_seconds = 0;
+  // The colourised map that was rendered: a run writes it as map_rgb.ply instead of colourising
+  // the same poses again.
+  std::shared_ptr<const RadianceMap> map;
 };
 
 EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions& options);

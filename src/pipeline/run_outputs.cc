@@ -168,7 +168,11 @@ ExportCounts WriteRunOutputs(const RunProducts& p, const std::string& dir, const
   WritePoseFiles(dir, d, p.world_from_lidar, p.world_from_cam);
   WriteExposuresFile(dir + "/exposures.txt", model);
   std::vector<bool> all(d.camera_frames.size(), true);
-  const RadianceMap map = BuildRadianceMap(d, p.world_from_lidar, p.world_from_cam, p.exposures, all, p.map);
+  const std::shared_ptr<const RadianceMap> built =
+      p.radiance_map ? p.radiance_map
+                     : std::make_shared<const RadianceMap>(
+                           BuildRadianceMap(d, p.world_from_lidar, p.world_from_cam, p.exposures, all, p.map));
+  const RadianceMap& map = *built;
   const std::vector<Eigen::Vector3f> normals = MapNormals(map, p.plane_points, p.map.voxel_size);
   WriteRadianceMapPly(dir + "/map_rgb.ply", map, &normals);
   if (p.write_pcd) WriteMapPcd(dir + "/map_rgb.pcd", map, normals);

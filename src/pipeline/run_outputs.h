@@ -14,6 +14,7 @@
 //                 (the LiDAR plane normal, 0 0 0 where the voxel is not on a plane); map_rgb.pcd too
 //                 when asked.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct RunProducts {
   const Reconstruction* scene = nullptr;  // visual BA scene points (ids = frame index), or nullptr
   const std::vector<PlanePoint>* plane_points = nullptr;
   RadianceMapOptions map;
+  // The map of these poses and exposures over all camera frames when the final evaluation already
+  // colourised it; null: colourised here.
+  std::shared_ptr<const RadianceMap> radiance_map;
   bool write_pcd = false;
 };
 

@@ -40,6 +40,7 @@ struct Residual {
   std::unique_ptr<ceres::CostFunction> cost;
   std::unique_ptr<ceres::LossFunction> loss;
   std::vector<int> parameters;
+  std::vector<const double*> values;  // the parameters' value pointers, fixed at AddResidualBlock
   const PhotometricCost* photometric = nullptr;
   bool removed = false;
 };
@@ -78,18 +79,11 @@ struct DirectProblem::Impl {
   Eigen::VectorXd gradient;
   double cost = 0;
 
-  std::vector<const double*> Values(const Residual& r) const {
-    std::vector<const double*> v;
-    for (int p : r.parameters) v.push_back(parameters[p].values);
-    return v;
-  }
-
   // 1/2 rho(|r|^2) of one block; false when the cost refuses the values.
   bool BlockCost(const Residual& r, double* cost_out) const {
     thread_local std::vector<double> buffer;
     buffer.resize(r.cost->num_residuals());
-    const std::vector<const double*> v = Values(r);
-    if (!r.cost->Evaluate(v.data(), buffer.data(), nullptr)) return false;
+    if (!r.cost->Evaluate(r.values.data(), buffer.data(), nullptr)) return false;
     double s = 0;
     for (double e : buffer) s += e * e;
     double rho[3];
@@ -158,9 +152,8 @@ struct DirectProblem::Impl {
       PhotometricCost::Vector14 jtr;
       for (size_t id : group.residuals) {
         const Residual& r = residuals[id];
-        const std::vector<const double*> v = Values(r);
         double s;
-        if (!r.photometric->NormalEquations(v.data(), &jtj, &jtr, &s)) {
+        if (!r.photometric->NormalEquations(r.values.data(), &jtj, &jtr, &s)) {
           group.ok = false;
           break;
         }
@@ -193,7 +186,6 @@ struct DirectProblem::Impl {
     for (size_t id : others) {
       const Residual& r = residuals[id];
       const int m = r.cost->num_residuals();
-      std::vector<const double*> v = Values(r);
       std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> ambient(r.parameters.size());
       std::vector<double*> jacobians(r.parameters.size());
       for (size_t k = 0; k < r.parameters.size(); ++k) {
@@ -201,7 +193,7 @@ struct DirectProblem::Impl {
         jacobians[k] = ambient[k].data();
       }
       Eigen::VectorXd e(m);
-      if (!r.cost->Evaluate(v.data(), e.data(), jacobians.data())) return false;
+      if (!r.cost->Evaluate(r.values.data(), e.data(), jacobians.data())) return false;
       double rho[3];
       Robust(r.loss.get(), e.squaredNorm(), rho);
       cost += 0.5 * rho[0];
@@ -280,7 +272,7 @@ size_t DirectProblem::AddResidualBlock(ceres::CostFunction* cost, ceres::LossFun
   Residual r;
   r.cost.reset(cost);
   r.loss.reset(loss);
-  for (double* b : blocks) r.parameters.push_back(impl_->index.at(b));
+  for (double* b : blocks) r.parameters.push_back(impl_->index.at(b)), r.values.push_back(b);
   r.photometric = dynamic_cast<const PhotometricCost*>(cost);
   impl_->residuals.push_back(std::move(r));
   return impl_->residuals.size() - 1;

@@ -111,19 +111,23 @@ std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const st
   for (int i = 0; i < n; ++i) {
     const FloatImage& image = frames.pyramids[i].Level(level);
     const int w = image.width, h = image.height;
-    // The plane points of the scans in the window, each once, in id order. A mark per point rather
-    // than sort + unique: a point is seen by many scans, and sorting the repeats was 9 % of the run.
-    std::vector<uint8_t> in_window(frames.plane_points->size(), 0);
+    // The plane points of the scans in the window, each once, in id order. A mark per point drops
+    // the repeats (a point is seen by many scans; sorting them was 9 % of the run), and only the
+    // window's points are visited: a pass over every plane point per frame made the stage
+    // quadratic in the recording's length (400 frames, BENCHMARKS.md).
+    thread_local std::vector<uint8_t> in_window;  // all zero between uses
+    if (in_window.size() != frames.plane_points->size()) in_window.assign(frames.plane_points->size(), 0);
+    std::vector<uint32_t> candidates;
     const int nl = static_cast<int>(frames.nearest_lidar[i]);
     for (int s = nl - o.lidar_window; s <= nl + o.lidar_window; ++s) {
       auto it = by_scan.find(static_cast<uint32_t>(s));
       if (s < 0 || it == by_scan.end()) continue;
-      for (uint32_t id : it->second) in_window[id] = 1;
+      for (uint32_t id : it->second) {
+        if (!in_window[id]) in_window[id] = 1, candidates.push_back(id);
+      }
     }
-    std::vector<uint32_t> candidates;
-    for (size_t id = 0; id < in_window.size(); ++id) {
-      if (in_window[id]) candidates.push_back(static_cast<uint32_t>(id));
-    }
+    for (uint32_t id : candidates) in_window[id] = 0;
+    std::sort(candidates.begin(), candidates.end());
     const Eigen::Vector3d centre = cam_from_world[i].OriginInSource();
     struct Projected {
       uint32_t id;
