@@ -127,6 +127,11 @@ Eigen::Vector3d CameraModelCamFromImg(CameraModelId model, const std::vector<dou
                                       const Eigen::Vector2d& pixel) {
   const OpenCVParams c = ToOpenCVParams(model, params);
   const Eigen::Vector2d distorted((pixel.x() - c.cx) / c.fx, (pixel.y() - c.cy) / c.fy);
+  // No distortion: the Newton loop below would return its start unchanged (the simulator casts
+  // its 16 rays per pixel through here; the loop was a tenth of the demo's simulation).
+  if (model == CameraModelId::kPinhole || model == CameraModelId::kSimplePinhole) {
+    return Eigen::Vector3d(distorted.x(), distorted.y(), 1.0);
+  }
   // Newton on Distort(uv) = distorted, starting from the distorted point; for the mild
   // distortions of real lenses it converges in a handful of steps.
   Eigen::Vector2d uv = distorted;
