@@ -13,8 +13,11 @@
 namespace lvba {
 namespace {
 
+constexpr int kShards = 16;  // the merge's parallel key shards
+
 struct ColouredPoint {
   VoxelKey key;
+  int shard;  // VoxelKeyHash of key, modulo kShards
   Eigen::Vector3d xyz;
   Eigen::Vector3d radiance;
 };
@@ -55,7 +58,7 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
       if (!SampleBilinear(image, px.x(), px.y(), &rgb)) continue;
       const Eigen::Vector3d world = world_from_lidar[s] * p.Position();
       const VoxelKey key = VoxelKeyOf(world, options.voxel_size);
-      out.push_back({key, world, rgb.cast<double>() / exposures[c]});
+      out.push_back({key, static_cast<int>(VoxelKeyHash()(key) % kShards), world, rgb.cast<double>() / exposures[c]});
     }
     progress.Tick();
   }
@@ -66,14 +69,13 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
     Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), radiance = Eigen::Vector3d::Zero();
     int count = 0;
   };
-  constexpr int kShards = 16;
   std::vector<std::vector<std::pair<VoxelKey, Accumulator>>> shards(kShards);
 #pragma omp parallel for schedule(dynamic, 1)
   for (int shard = 0; shard < kShards; ++shard) {
     std::unordered_map<VoxelKey, Accumulator, VoxelKeyHash> voxels;
     for (const auto& points : per_scan) {
       for (const ColouredPoint& p : points) {
-        if (static_cast<int>(VoxelKeyHash()(p.key) % kShards) != shard) continue;
+        if (p.shard != shard) continue;
         Accumulator& a = voxels[p.key];
         a.xyz += p.xyz;
         a.radiance += p.radiance;

@@ -46,8 +46,6 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
   if (options.evaluate) {
     StageClock clock("evaluate input poses", &result.timings, &log);
     result.initial = EvaluatePoses(d, input_lidar, input_cam, ones, with_panels("initial"), "input", &log);
-    // Its map is kept only where it is the final one (write outputs); otherwise it is memory.
-    if (!(options.lidar.skip_ba && options.skip_visual_ba)) result.initial->map.reset();
   }
 
   LidarStageResult lidar;
@@ -70,7 +68,6 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
     StageClock clock("evaluate after LiDAR BA", &result.timings, &log);
     result.after_lidar_ba =
         EvaluatePoses(d, lidar.world_from_lidar, lidar.world_from_cam, ones, options.evaluation, "after LiDAR BA", &log);
-    if (!options.skip_visual_ba) result.after_lidar_ba->map.reset();
   }
 
   std::optional<VisualStageResult> visual;
