@@ -20,7 +20,8 @@ std::vector<PointCluster> WorldClusters(const PlaneVoxel& voxel, const std::vect
   return world;
 }
 
-// Left perturbation: q <- Exp(phi) q + rho, i.e. world_from_scan <- (Exp(phi) R, Exp(phi) t + rho).
+// Left perturbation about the world origin: q <- Exp(phi) q + rho, i.e. world_from_scan <-
+// (Exp(phi) R, Exp(phi) t + rho). The plane cost's derivatives are in this form.
 Rigid3d Perturb(const Rigid3d& pose, const Eigen::Matrix<double, 6, 1>& delta) {
   const Eigen::Vector3d phi = delta.head<3>();
   const double angle = phi.norm();
@@ -28,48 +29,64 @@ Rigid3d Perturb(const Rigid3d& pose, const Eigen::Matrix<double, 6, 1>& delta) {
   return Rigid3d((q * pose.rotation).normalized(), q * pose.translation + delta.tail<3>());
 }
 
-// Gradient and (dense) Hessian over all scans, summed per thread then in thread order, so the
-// result is the same for a given thread count.
-void Assemble(const std::vector<PlaneVoxel>& voxels, const std::vector<Rigid3d>& poses, Eigen::VectorXd* g,
-              Eigen::MatrixXd* h, double* cost) {
-  const int dim = 6 * static_cast<int>(poses.size());
+// Gradient and Hessian over the free scans (`param[scan]`: its parameter block, -1 when held
+// fixed). Only the upper triangle of `h` is formed: the solver reads no more, and a voxel seen by
+// m scans adds m (m + 1) / 2 blocks instead of m^2. Sums are per thread, then in thread order, so
+// the result is the same for a given thread count. `scratch` keeps the per-thread matrices between
+// calls: allocating them afresh cost more in page faults than the sums themselves.
+void Assemble(const std::vector<PlaneVoxel>& voxels, const std::vector<Rigid3d>& poses, const std::vector<int>& param,
+              int free_scans, std::vector<Eigen::MatrixXd>* scratch, Eigen::VectorXd* g, Eigen::MatrixXd* h,
+              double* cost) {
+  const int dim = 6 * free_scans;
   const int threads = omp_get_max_threads();
+  scratch->resize(threads);
   std::vector<Eigen::VectorXd> gs(threads, Eigen::VectorXd::Zero(dim));
-  std::vector<Eigen::MatrixXd> hs(threads, Eigen::MatrixXd::Zero(dim, dim));
   std::vector<double> costs(threads, 0.0);
-#pragma omp parallel for schedule(static)
-  for (long v = 0; v < static_cast<long>(voxels.size()); ++v) {
+#pragma omp parallel
+  {
     const int t = omp_get_thread_num();
-    const PlaneVoxel& voxel = voxels[v];
-    const PlaneCostDerivatives d = PlaneCostWithDerivatives(WorldClusters(voxel, poses));
-    costs[t] += d.cost;
-    for (size_t a = 0; a < voxel.scans.size(); ++a) {
-      gs[t].segment<6>(6 * voxel.scans[a]) += d.gradient[a];
-      // Block (b, a) is exactly the transpose of block (a, b): each is formed once.
-      for (size_t b = a; b < voxel.scans.size(); ++b) {
-        const Eigen::Matrix<double, 6, 6> block = d.HessianBlock(a, b);
-        hs[t].block<6, 6>(6 * voxel.scans[a], 6 * voxel.scans[b]) += block;
-        if (b != a) hs[t].block<6, 6>(6 * voxel.scans[b], 6 * voxel.scans[a]) += block.transpose();
+    Eigen::MatrixXd& ht = (*scratch)[t];
+    ht.setZero(dim, dim);  // each thread touches its own pages first
+#pragma omp for schedule(static)
+    for (long v = 0; v < static_cast<long>(voxels.size()); ++v) {
+      const PlaneVoxel& voxel = voxels[v];
+      const PlaneCostDerivatives d = PlaneCostWithDerivatives(WorldClusters(voxel, poses));
+      costs[t] += d.cost;
+      for (size_t a = 0; a < voxel.scans.size(); ++a) {
+        const int pa = param[voxel.scans[a]];
+        if (pa < 0) continue;
+        gs[t].segment<6>(6 * pa) += d.gradient[a];
+        // voxel.scans is sorted and param increasing in the scan index, so pb > pa for b > a.
+        for (size_t b = a; b < voxel.scans.size(); ++b) {
+          const int pb = param[voxel.scans[b]];
+          if (pb >= 0) ht.block<6, 6>(6 * pa, 6 * pb) += d.HessianBlock(a, b);
+        }
       }
     }
   }
-  *g = Eigen::VectorXd::Zero(dim);
-  *h = Eigen::MatrixXd::Zero(dim, dim);
-  *cost = 0;
-  for (int t = 0; t < threads; ++t) *g += gs[t], *h += hs[t], *cost += costs[t];
+  *g = gs[0];
+  *cost = costs[0];
+  for (int t = 1; t < threads; ++t) *g += gs[t], *cost += costs[t];
+  std::swap(*h, (*scratch)[0]);
+  for (int t = 1; t < threads; ++t) {
+    const Eigen::MatrixXd& ht = (*scratch)[t];
+#pragma omp parallel for schedule(static)
+    for (long c = 0; c < dim; ++c) h->col(c).head(c + 1) += ht.col(c).head(c + 1);
+  }
 }
 
-// True when scan j's constraints leave a (near) null direction: the translation or the rotation
-// 3x3 block of its Hessian, each in consistent units, has eigenvalues min/max below `ratio`.
-// Scan j's Hessian block is for perturbations about the world origin (Perturb), whose rotation
-// part mixes in translation with a lever arm of the scan's distance from the origin: 150 m down a
+// True when parameter block j's constraints leave a (near) null direction: the translation or the
+// rotation 3x3 block of its Hessian, each in consistent units, has eigenvalues min/max below
+// `ratio`. The Hessian is for perturbations about the world origin (Perturb), whose rotation part
+// mixes in translation with a lever arm of the scan's distance from the origin: 150 m down a
 // street (or UTM coordinates) made every scan look rotation-degenerate. The test therefore uses the
 // block re-expressed for rotations about the scan's own position c: with rho = rho_c + [c]x phi,
 // T = [[I, 0], [[c]x, I]] and H_c = T^T H T.
 bool IsDegenerate(const Eigen::MatrixXd& h, size_t j, const Eigen::Vector3d& c, double ratio) {
   Eigen::Matrix<double, 6, 6> t = Eigen::Matrix<double, 6, 6>::Identity();
   t.block<3, 3>(3, 0) = SkewSymmetric(c);
-  const Eigen::Matrix<double, 6, 6> local = t.transpose() * h.block<6, 6>(6 * j, 6 * j) * t;
+  const Eigen::Matrix<double, 6, 6> own = h.block<6, 6>(6 * j, 6 * j).selfadjointView<Eigen::Upper>();
+  const Eigen::Matrix<double, 6, 6> local = t.transpose() * own * t;
   for (int part = 0; part < 2; ++part) {
     const Eigen::Matrix3d block = local.block<3, 3>(3 * part, 3 * part);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(block, Eigen::EigenvaluesOnly);
@@ -98,6 +115,7 @@ std::string LidarBAOptions::Check() const {
   if (!(downsample >= 0)) return "downsample must be >= 0";
   if (!(max_range > 0)) return "max_range must be positive";
   if (max_lm_iterations < 1) return "max_lm_iterations must be >= 1";
+  if (!(step_tolerance >= 0)) return "step_tolerance must be >= 0";
   if (min_planes < 1 || min_planes_per_scan < 0) return "min_planes must be >= 1 and min_planes_per_scan >= 0";
   if (!(min_plane_point_fraction >= 0 && min_plane_point_fraction < 1)) return "min_plane_point_fraction must be in [0, 1)";
   if (!(degeneracy_ratio >= 0 && degeneracy_ratio < 1)) return "degeneracy_ratio must be in [0, 1)";
@@ -133,6 +151,11 @@ LidarBAResult RunLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scans,
   std::vector<bool> free(m, true);
   free[0] = false;  // gauge
   Progress progress("lidar ba: outer iterations", sizes.size());
+  // Normal equations (upper triangle) and the solver's storage, reused over every iteration.
+  std::vector<Eigen::MatrixXd> scratch;
+  Eigen::VectorXd g;
+  Eigen::MatrixXd h;
+  Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> llt;
   for (size_t outer = 0; outer < sizes.size(); ++outer) {
     PlaneVoxelOptions vo = options.voxels;
     vo.root_voxel_size = sizes[outer];
@@ -166,32 +189,32 @@ LidarBAResult RunLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scans,
                                   std::to_string(planes_per_scan[j]) + " planes: input pose kept");
       }
     }
-    std::vector<int> index;  // free scans -> parameter block
-    for (size_t j = 0; j < m; ++j) {
-      if (free[j]) index.push_back(static_cast<int>(j));
-    }
+    std::vector<int> index, param;  // parameter block -> scan, scan -> parameter block (-1: fixed)
+    const auto update_index = [&] {
+      index.clear();
+      param.assign(m, -1);
+      for (size_t j = 0; j < m; ++j) {
+        if (free[j]) param[j] = static_cast<int>(index.size()), index.push_back(static_cast<int>(j));
+      }
+    };
+    update_index();
     if (index.empty()) break;
     double lambda = 1e-4, nu = 2;
     for (int it = 0; it < options.max_lm_iterations; ++it) {
-      Eigen::VectorXd g_all;
-      Eigen::MatrixXd h_all;
       double cost;
-      Assemble(voxels, poses, &g_all, &h_all, &cost);
+      Assemble(voxels, poses, param, static_cast<int>(index.size()), &scratch, &g, &h, &cost);
       if (it == 0) {
         // Scans the planes leave unconstrained in some direction keep their input pose.
         bool changed = false;
         for (size_t a = 0; a < index.size(); ++a) {
-          if (!IsDegenerate(h_all, index[a], poses[index[a]].translation, options.degeneracy_ratio)) continue;
+          if (!IsDegenerate(h, a, poses[index[a]].translation, options.degeneracy_ratio)) continue;
           free[index[a]] = false;
           poses[index[a]] = initial[index[a]];
           result.fixed_scans.push_back(index[a]);
           changed = true;
         }
         if (changed) {
-          index.clear();
-          for (size_t j = 0; j < m; ++j) {
-            if (free[j]) index.push_back(static_cast<int>(j));
-          }
+          update_index();
           if (index.empty()) {
             result.warnings.push_back("lidar ba: degenerate geometry (every scan is unconstrained in some direction, "
                                       "e.g. a single plane or a corridor): input poses kept");
@@ -204,22 +227,33 @@ LidarBAResult RunLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scans,
           continue;
         }
       }
-      const int dim = 6 * static_cast<int>(index.size());
-      Eigen::VectorXd g(dim);
-      Eigen::MatrixXd h(dim, dim);
-      for (size_t a = 0; a < index.size(); ++a) {
-        g.segment<6>(6 * a) = g_all.segment<6>(6 * index[a]);
-        for (size_t b = 0; b < index.size(); ++b) h.block<6, 6>(6 * a, 6 * b) = h_all.block<6, 6>(6 * index[a], 6 * index[b]);
-      }
+      const Eigen::VectorXd diagonal = h.diagonal();
+      // The exact eigenvalue Hessian can be indefinite away from the optimum, with negative diagonal
+      // entries: the damping scales with |diagonal| so that a large lambda always gives a short
+      // gradient step (scaling by the signed diagonal left such steps unchanged however large lambda).
+      const Eigen::VectorXd scale = diagonal.cwiseAbs().cwiseMax(1e-9);
       bool accepted = false;
       for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
-        Eigen::MatrixXd damped = h;
-        damped.diagonal() += lambda * h.diagonal().cwiseMax(1e-9);
-        const Eigen::VectorXd step = -damped.ldlt().solve(g);
+        // Damped in place and restored exactly: a copy of a 2400 x 2400 Hessian per attempt was
+        // a fifth of the stage. The blocked Cholesky is far faster than the (unblocked) LDLT, which
+        // takes over where the damped matrix is still indefinite.
+        h.diagonal() = diagonal + lambda * scale;
+        llt.compute(h);
+        const Eigen::VectorXd step = llt.info() == Eigen::Success ? Eigen::VectorXd(-llt.solve(g))
+                                                                   : Eigen::VectorXd(-Eigen::LDLT<Eigen::MatrixXd, Eigen::Upper>(h).solve(g));
+        h.diagonal() = diagonal;
+        if (step.cwiseAbs().maxCoeff() < options.step_tolerance) {
+          it = options.max_lm_iterations;  // converged: no scan would move by more than the tolerance
+          accepted = true;
+          break;
+        }
         std::vector<Rigid3d> trial = poses;
-        for (size_t a = 0; a < index.size(); ++a) trial[index[a]] = Perturb(poses[index[a]], step.segment<6>(6 * a));
+        for (size_t a = 0; a < index.size(); ++a) {
+          trial[index[a]] = Perturb(poses[index[a]], step.segment<6>(6 * a));
+        }
         const double new_cost = TotalPlaneCost(voxels, trial);
-        const double predicted = -(g.dot(step) + 0.5 * step.dot(h * step));
+        const Eigen::VectorXd h_step = h.selfadjointView<Eigen::Upper>() * step;
+        const double predicted = -(g.dot(step) + 0.5 * step.dot(h_step));
         const double rho = predicted > 0 ? (cost - new_cost) / predicted : -1;
         if (rho > 0 && new_cost < cost) {
           poses = trial;

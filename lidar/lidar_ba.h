@@ -26,6 +26,10 @@ struct LidarBAOptions {
   double downsample = 0.1;       // scans are voxel-grid downsampled to this cell (m) first
   double max_range = 80.0;       // farther points are dropped (m)
   int max_lm_iterations = 30;    // per outer iteration
+  // LM stops when no entry of the step (rad, m; the left perturbation about the world origin)
+  // exceeds this: past it the cost changes below its rounding and every further attempt was
+  // rejected (up to ten factorisations each time).
+  double step_tolerance = 1e-6;
   int min_planes = 30;
   int min_planes_per_scan = 8;
   // Fewer plane points than this fraction of all (downsampled) points means the "planes" are chance

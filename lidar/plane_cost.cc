@@ -43,8 +43,12 @@ PlaneCostDerivatives PlaneCostWithDerivatives(const std::vector<PointCluster>& w
   out.cost = n * std::max(0.0, lambda[0]);
   out.gradient.assign(m, Eigen::Matrix<double, 6, 1>::Zero());
   out.own.resize(m);
-  out.b.resize(m), out.g1.resize(m), out.g2.resize(m);
-  out.n = n;
+  out.basis.resize(m), out.scaled.resize(m);
+  // The coupling's weights: the mean's motion, then the two eigenvector rotations (a zero gap
+  // between eigenvalues drops its term rather than dividing by it).
+  const double w1 = lambda[0] - lambda[1], w2 = lambda[0] - lambda[2];
+  const Eigen::Vector3d weights(-2.0 / n, std::abs(w1) > 1e-15 ? 2.0 / (n * w1) : 0.0,
+                                std::abs(w2) > 1e-15 ? 2.0 / (n * w2) : 0.0);  // N * 2 * (1/N^2)
   const Eigen::Matrix3d ux = SkewSymmetric(u);
   for (size_t j = 0; j < m; ++j) {
     const PointCluster& c = world_clusters[j];
@@ -62,25 +66,21 @@ PlaneCostDerivatives PlaneCostWithDerivatives(const std::vector<PointCluster>& w
     const Eigen::Matrix3d uv = u * v.transpose();
     own.topLeftCorner<3, 3>() += 0.5 * (uv + uv.transpose()) - u.dot(v) * Eigen::Matrix3d::Identity();
     out.own[j] = 2.0 * own;  // N * 2 * (1/N) * own
-    out.b[j] << su, c.n * u;
+    Eigen::Matrix<double, 6, 3>& basis = out.basis[j];
+    basis.col(0) << su, c.n * u;
     for (int k = 1; k <= 2; ++k) {
       const Eigen::Vector3d uk = eig.eigenvectors().col(k);
-      Eigen::Matrix<double, 6, 1>& g = k == 1 ? out.g1[j] : out.g2[j];
-      g << v.cross(uk) + (centred * uk).cross(u), s * uk + uk.dot(c.s - c.n * mu) * u;
+      basis.col(k) << v.cross(uk) + (centred * uk).cross(u), s * uk + uk.dot(c.s - c.n * mu) * u;
     }
+    out.scaled[j] = basis * weights.asDiagonal();
   }
-  // Coupling between scans: the mean's motion and the eigenvector rotation (HessianBlock).
-  out.w1 = lambda[0] - lambda[1], out.w2 = lambda[0] - lambda[2];
   return out;
 }
 
 Eigen::Matrix<double, 6, 6> PlaneCostDerivatives::HessianBlock(size_t a, size_t c) const {
-  Eigen::Matrix<double, 6, 6> coupling = -b[a] * b[c].transpose();
-  if (std::abs(w1) > 1e-15) coupling += g1[a] * g1[c].transpose() / w1;
-  if (std::abs(w2) > 1e-15) coupling += g2[a] * g2[c].transpose() / w2;
-  coupling *= 2.0 / n;  // N * 2 * (1/N^2) * coupling
-  if (a == c) coupling += own[a];
-  return coupling;
+  Eigen::Matrix<double, 6, 6> block = basis[a] * scaled[c].transpose();
+  if (a == c) block += own[a];
+  return block;
 }
 
 }  // namespace lvba

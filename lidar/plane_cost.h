@@ -24,9 +24,11 @@ struct PlaneCostDerivatives {
   // and blocks are formed on demand: a voxel seen by m scans would otherwise allocate m^2 blocks.
   Eigen::Matrix<double, 6, 6> HessianBlock(size_t a, size_t b) const;
 
-  std::vector<Eigen::Matrix<double, 6, 6>> own;        // block-diagonal part, per scan
-  std::vector<Eigen::Matrix<double, 6, 1>> b, g1, g2;  // rank-3 part: -b b^T + g1 g1^T / w1 + g2 g2^T / w2
-  double w1 = 0, w2 = 0, n = 0;
+  std::vector<Eigen::Matrix<double, 6, 6>> own;  // block-diagonal part, per scan
+  // Rank-3 part: block (a, b) = basis[a] * scaled[b]^T. The columns of basis are b, g1, g2 (see the
+  // .cc); scaled folds in their weights (2 / N) (-1, 1 / w1, 1 / w2), so that a block costs one
+  // 6x3 by 3x6 product and no division (the LiDAR BA forms m^2 / 2 of them per voxel).
+  std::vector<Eigen::Matrix<double, 6, 3>> basis, scaled;
 };
 
 // Cost only.

@@ -1,3 +1,5 @@
+#include <ceres/manifold_test_utils.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <ceres/autodiff_cost_function.h>
@@ -58,6 +60,29 @@ PatchSetup MakePatchSetup(std::mt19937* rng) {
       s.patch.colors.push_back(Eigen::Vector3d(100 + dx, 110 + dy, 120));
     }
   return s;
+}
+
+// Ceres' own checks of a manifold (Plus/Minus round trips both ways, Jacobians against numeric
+// differences) at random poses, with rotations of any size between x and y.
+TEST(CamFromWorldManifold, SatisfiesCeresManifoldInvariants) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  CamFromWorldManifold manifold;
+  const auto random_pose = [&] {
+    Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
+    q.normalize();
+    Eigen::Matrix<double, 7, 1> x;
+    x << q.x(), q.y(), q.z(), q.w(), 10 * normal(rng), 10 * normal(rng), 10 * normal(rng);
+    return x;
+  };
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::VectorXd x = random_pose(), y = random_pose();
+    Eigen::VectorXd delta(6);
+    for (int k = 0; k < 6; ++k) delta[k] = 0.5 * normal(rng);
+    using namespace ceres;  // the macro names its matchers and Vector unqualified
+    const double kTolerance = 1e-9;
+    EXPECT_THAT_MANIFOLD_INVARIANTS_HOLD(manifold, x, delta, y, kTolerance);
+  }
 }
 
 TEST(PhotometricCost, TangentJacobiansMatchNumericDifferences) {

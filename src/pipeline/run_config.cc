@@ -30,6 +30,7 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
       {"lidar.max_range", "farther scan points are dropped (m)", &l.ba.max_range},
       {"lidar.min_range", "nearer scan points (the vehicle) are dropped (m)", &l.min_range},
       {"lidar.max_lm_iterations", "LM iterations per outer iteration", &l.ba.max_lm_iterations},
+      {"lidar.step_tolerance", "LM stops when no scan would move more than this (rad, m)", &l.ba.step_tolerance},
       {"lidar.min_planes", "plane voxels needed in total, else the input poses are kept", &l.ba.min_planes},
       {"lidar.min_planes_per_scan", "a scan seeing fewer planes keeps its input pose", &l.ba.min_planes_per_scan},
       {"lidar.min_plane_point_fraction", "fewer plane points than this fraction of all points: unstructured scene, input poses kept",

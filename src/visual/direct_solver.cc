@@ -15,6 +15,47 @@
 #include "visual/pose_manifold.h"
 
 namespace lvba {
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+// Sparse LDLT of the reduced camera system under whichever ordering factorises it more cheaply.
+// AMD is the usual choice, but a long drive's system is banded in the parameters' (time) order
+// with wide bands (every frame sees ~75 others through the global scene points), and there AMD's
+// greedy minimum degree fills it worse (400 keyframes: 1.39 M against 1.06 M factor entries,
+// factorisation 1.7 s against 0.5 s; half of the visual stage). The symbolic analysis gives both
+// costs for a fraction of one factorisation, so the choice is made per solve.
+template <typename Ordering>
+class CountingLDLT : public Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Ordering> {
+ public:
+  // Multiply-adds of the numeric factorisation: each column's count squared.
+  double FactorFlops() const { return this->m_nonZerosPerCol.template cast<double>().squaredNorm(); }
+};
+
+class ReducedSystemSolver {
+ public:
+  void Analyse(const SparseMatrix& h) {
+    amd_.analyzePattern(h);
+    natural_.analyzePattern(h);
+    // A clear margin: where the two are close, AMD (the usual choice) keeps its rounding.
+    use_natural_ = natural_.FactorFlops() < 0.5 * amd_.FactorFlops();
+  }
+  bool Factorize(const SparseMatrix& h) {
+    if (use_natural_) return natural_.factorize(h), natural_.info() == Eigen::Success;
+    return amd_.factorize(h), amd_.info() == Eigen::Success;
+  }
+  Eigen::VectorXd Solve(const Eigen::VectorXd& b) const {
+    if (use_natural_) return natural_.solve(b);
+    return amd_.solve(b);
+  }
+
+ private:
+  CountingLDLT<Eigen::AMDOrdering<int>> amd_;
+  CountingLDLT<Eigen::NaturalOrdering<int>> natural_;
+  bool use_natural_ = false;
+};
+
+}  // namespace
 
 std::string DirectSolverOptions::Check() const {
   if (max_iterations < 0) return "visual solver: max_iterations must be >= 0";
@@ -318,7 +359,7 @@ DirectSolverSummary DirectProblem::Solve(const DirectSolverOptions& options) {
   if (s.size == 0) return summary;
 
   Eigen::SparseMatrix<double> h(s.size, s.size);
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
+  ReducedSystemSolver solver;
   bool analysed = false;
   double radius = options.initial_radius, decrease_factor = 2.0;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
@@ -327,13 +368,12 @@ DirectSolverSummary DirectProblem::Solve(const DirectSolverOptions& options) {
     const Eigen::VectorXd diagonal = h.diagonal();
     Eigen::SparseMatrix<double> damped = h;
     for (int i = 0; i < s.size; ++i) damped.coeffRef(i, i) += std::clamp(diagonal[i], 1e-6, 1e32) / radius;
-    if (!analysed) ldlt.analyzePattern(damped), analysed = true;
-    ldlt.factorize(damped);
+    if (!analysed) solver.Analyse(damped), analysed = true;
+    bool solved = solver.Factorize(damped);
     ++summary.iterations;
     Eigen::VectorXd delta;
-    bool solved = ldlt.info() == Eigen::Success;
     if (solved) {
-      delta = ldlt.solve(-s.gradient);
+      delta = solver.Solve(-s.gradient);
       solved = delta.allFinite();
     }
     double model_decrease = 0;

@@ -1,5 +1,7 @@
 #include "visual/pose_manifold.h"
 
+#include <cmath>
+
 #include <Eigen/Geometry>
 
 #include "geometry/rigid3.h"
@@ -45,11 +47,16 @@ bool CamFromWorldManifold::PlusJacobian(const double* x, double* jacobian) const
   return true;
 }
 
+// The rotation part is the logarithm of the quaternion qy qx^-1 itself, not of the rotation it
+// stands for: with the half angle atan2(|v|, w) in [0, pi] (w may be negative) the tangent's angle
+// runs over [0, 2 pi), and Plus(x, Minus(y, x)) returns y with its sign. Taking |w| (the shortest
+// rotation) returned -y for about one pair in five, which Ceres' manifold invariants reject.
 bool CamFromWorldManifold::Minus(const double* y, const double* x, double* out) const {
   const Eigen::Quaterniond qy(y[3], y[0], y[1], y[2]), qx(x[3], x[0], x[1], x[2]);
-  const Eigen::AngleAxisd aa(qy * qx.conjugate());
-  Eigen::Vector3d phi = aa.angle() * aa.axis();
-  if (aa.angle() > M_PI) phi = (aa.angle() - 2 * M_PI) * aa.axis();
+  const Eigen::Quaterniond dq = qy * qx.conjugate();
+  const double v = dq.vec().norm();
+  const Eigen::Vector3d phi = v > 1e-15 ? Eigen::Vector3d(2 * std::atan2(v, dq.w()) / v * dq.vec())
+                                        : Eigen::Vector3d(2 * dq.vec() / dq.w());
   const Eigen::Vector3d rho = Eigen::Vector3d(y[4], y[5], y[6]) - ExpSO3(phi) * Eigen::Vector3d(x[4], x[5], x[6]);
   for (int k = 0; k < 3; ++k) out[k] = phi[k], out[3 + k] = rho[k];
   return true;
