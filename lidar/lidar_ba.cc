@@ -23,9 +23,7 @@ std::vector<PointCluster> WorldClusters(const PlaneVoxel& voxel, const std::vect
 // Left perturbation about the world origin: q <- Exp(phi) q + rho, i.e. world_from_scan <-
 // (Exp(phi) R, Exp(phi) t + rho). The plane cost's derivatives are in this form.
 Rigid3d Perturb(const Rigid3d& pose, const Eigen::Matrix<double, 6, 1>& delta) {
-  const Eigen::Vector3d phi = delta.head<3>();
-  const double angle = phi.norm();
-  const Eigen::Quaterniond q = angle > 1e-15 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, phi / angle)) : Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond q = ExpSO3(delta.head<3>());
   return Rigid3d((q * pose.rotation).normalized(), q * pose.translation + delta.tail<3>());
 }
 

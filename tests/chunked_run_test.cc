@@ -1,4 +1,4 @@
-// Long recordings as overlapping chunks (issue 8): the plan, the merge rules (alignment through
+// Long recordings as overlapping chunks: the plan, the merge rules (alignment through
 // the overlap, ownership, exposure re-anchoring), `lvba run --chunk`, and the same jobs run by
 // GNU parallel (scripts/chunks_parallel.sh) and as Slurm array tasks (scripts/slurm/, run by hand
 // with SLURM_ARRAY_TASK_ID), which must all give the same result.

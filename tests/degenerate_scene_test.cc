@@ -1,4 +1,4 @@
-// Scenes the method cannot use (issue 8's bad-input matrix): no planes for the LiDAR BA, no texture
+// Scenes the method cannot use: no planes for the LiDAR BA, no texture
 // for the photometric BA. `lvba run` must say so, return the input poses, write complete outputs
 // and exit with kExitDegraded (3), so that a batch can tell "nothing to refine" from a failure (1)
 // and from a refined result (0).

@@ -1,4 +1,4 @@
-// The fuzz targets in every build (issue 8): each target must answer its seeds, every input that
+// The fuzz targets in every build: each target must answer its seeds, every input that
 // libFuzzer once found crashing (tests/fuzz/regressions/TARGET/, kept as regression inputs) and a
 // fixed set of mutations of the seeds with either a result or an lvba::Error, nothing else.
 // scripts/fuzz.sh runs the same targets under libFuzzer for as long as one likes.

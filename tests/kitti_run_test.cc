@@ -36,7 +36,7 @@ TEST(KittiRun, EndToEndImprovesOnTheOxtsPoses) {
   const auto& m = report["metrics"];
   EXPECT_GT(m["final"]["psnr"].get<double>(), m["initial"]["psnr"].get<double>()) << report["metrics"].dump();
   EXPECT_GT(m["final"]["ssim"].get<double>(), m["initial"]["ssim"].get<double>()) << report["metrics"].dump();
-  // Issue 6's criterion: the visual BA itself (after LiDAR BA -> final) raises both.
+  // The visual BA itself (after LiDAR BA -> final) raises both.
   EXPECT_GT(m["final"]["psnr"].get<double>(), m["after_lidar_ba"]["psnr"].get<double>()) << report["metrics"].dump();
   EXPECT_GT(m["final"]["ssim"].get<double>(), m["after_lidar_ba"]["ssim"].get<double>()) << report["metrics"].dump();
   EXPECT_EQ(ReadModel(dir / "out/sparse/0").Images().size(), 20u);

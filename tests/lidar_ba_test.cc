@@ -4,6 +4,7 @@
 #include <random>
 
 #include "dataset/dataset_loader.h"
+#include "geometry/rigid3.h"
 #include "lidar/camera_pose_update.h"
 #include "lidar/lidar_ba.h"
 #include "lidar/plane_cost.h"
@@ -17,9 +18,7 @@ namespace {
 
 // The left perturbation the cost is differentiated for: q <- Exp(phi) q + rho.
 Rigid3d Perturb(const Rigid3d& pose, const Eigen::Matrix<double, 6, 1>& d) {
-  const Eigen::Vector3d phi = d.head<3>();
-  const double angle = phi.norm();
-  const Eigen::Quaterniond q = angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, phi / angle)) : Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond q = ExpSO3(d.head<3>());
   return Rigid3d(q * pose.rotation, q * pose.translation + d.tail<3>());
 }
 

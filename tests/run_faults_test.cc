@@ -1,4 +1,4 @@
-// Faults and determinism of `lvba run` (part of issue 8): a run killed half-way leaves the earlier
+// Faults and determinism of `lvba run`: a run killed half-way leaves the earlier
 // output exactly as it was and a re-run works; two runs with the same input and thread count give
 // bit-identical poses, model and report numbers.
 

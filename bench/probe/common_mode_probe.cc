@@ -1,6 +1,6 @@
 // common_mode_probe DATASET [LEVEL] [SUPPORT_RADIUS]
 //
-// Why the visual BA's raw camera error is a common offset (issue 6): at the ground-truth poses of
+// Why the visual BA's raw camera error is a common offset: at the ground-truth poses of
 // a simulated recording (LiDAR at ground truth), how strongly does the photometric cost hold, and
 // how hard does it push, a motion of *all* cameras together along the drive, sideways and up?
 // Reports, from the blocks the visual BA would build at the true poses (no priors):

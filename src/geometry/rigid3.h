@@ -52,6 +52,14 @@ inline Eigen::Matrix3d SkewSymmetric(const Eigen::Vector3d& v) {
   return m;
 }
 
+// The SO(3) exponential of a rotation vector (angle times axis) as a unit quaternion; below
+// 1e-12 rad its first-order form, where phi / |phi| loses precision.
+inline Eigen::Quaterniond ExpSO3(const Eigen::Vector3d& phi) {
+  const double angle = phi.norm();
+  if (angle < 1e-12) return Eigen::Quaterniond(1, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z()).normalized();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, phi / angle));
+}
+
 // Rotation angle of a.rotation^-1 * b.rotation in degrees, and distance of the translations.
 double RotationDifferenceDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 double TranslationDifference(const Rigid3d& a, const Rigid3d& b);

@@ -1,5 +1,5 @@
 #pragma once
-// Splitting a long recording into overlapping chunks (issue 8, "Scaling past one problem").
+// Splitting a long recording into overlapping chunks.
 // A chunk is a run of consecutive camera frames (after keyframe selection) of the whole dataset;
 // consecutive chunks share `overlap` frames, which the merge (chunk_merge.h) uses to tie them
 // together. Each chunk is an independent job with files in and files out: its image list

@@ -9,12 +9,6 @@
 namespace lvba {
 namespace {
 
-Eigen::Quaterniond ExpSO3(const Eigen::Vector3d& phi) {
-  const double angle = phi.norm();
-  if (angle < 1e-12) return Eigen::Quaterniond(1, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z()).normalized();
-  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, phi / angle));
-}
-
 // d(ambient)/d(tangent) at delta = 0: rows qx qy qz qw tx ty tz, columns phi, rho.
 Eigen::Matrix<double, 7, 6> PlusJacobianAt(const double* x) {
   const Eigen::Vector3d qv(x[0], x[1], x[2]);

@@ -1,5 +1,5 @@
 #pragma once
-// Fuzz targets for the readers of untrusted files (issue 8): COLMAP models (.bin and .txt, with
+// Fuzz targets for the readers of untrusted files: COLMAP models (.bin and .txt, with
 // our side files), scans (KITTI .bin, PCD, PLY) and the folder format (rig.yaml, TUM poses,
 // images.txt, exposures). Each takes raw bytes, puts them where a reader expects a file and reads
 // it. lvba::Error is the expected answer to bad bytes; anything else (another exception, a crash,
