@@ -6,7 +6,7 @@
 //   keypoints: N x 6 float32 (x, y, a11, a12, a21, a22); N x 2 and N x 4 (x, y, scale,
 //   orientation) are accepted on read. matches: M x 2 uint32. F, E, H: 9 float64, row-major;
 //   qvec: 4 float64 (w first); tvec: 3 float64.
-// Pose priors (our choice, documented in the README): prior_q* = cam_from_world rotation, w first;
+// Pose priors (our choice, documented in docs/formats.md): prior_q* = cam_from_world rotation, w first;
 // prior_t* = the camera centre in the world frame, the cartesian location COLMAP's
 // spatial_matcher (--SpatialMatching.is_gps 0) reads from these columns.
 

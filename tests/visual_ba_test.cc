@@ -93,7 +93,7 @@ TEST_F(VisualBA, ConvergesFromTenCentimetresAndOneDegreeAndRecoversExposures) {
 }
 
 // Another street (seed 5: low-texture concrete, a flat box beside the road), where the
-// photometric optimum of a common camera shift is furthest from the truth (README, Visual BA):
+// photometric optimum of a common camera shift is furthest from the truth (docs/method.md, Visual BA):
 // the same bounds hold because the cameras as a whole follow the LiDAR map.
 TEST(VisualBAOtherStreet, MeetsTheSameBounds) {
   testing::TempDir dir;

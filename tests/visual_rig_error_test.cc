@@ -2,7 +2,7 @@
 // truth, so only the camera side is wrong): initial camera poses made with a 2 deg / 5 cm wrong
 // lidar_from_cam and taken 30 ms late on the trajectory, and a rig file whose extrinsic rotation
 // is 2 deg off too (its translation is right: the visual BA holds the extrinsic translation by
-// default, README, Visual BA). On this straight drive the common roll about the travel direction
+// default, docs/method.md, Visual BA). On this straight drive the common roll about the travel direction
 // is the weak direction the pose prior guards: it must not creep.
 
 #include <gtest/gtest.h>

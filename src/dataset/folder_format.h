@@ -1,6 +1,6 @@
 #pragma once
 // The lvba folder format: what `lvba simulate` writes and what users with their own front-end
-// produce (README, "Folder format").
+// produce (docs/inputs.md, "Folder format").
 //   DIR/rig.yaml            camera {model, width, height, params}, lidar_from_cam, time_offset
 //   DIR/lidar/poses.txt     TUM world_from_lidar, one per scan
 //   DIR/lidar/scans/        one scan per pose, sorted by name (.bin, .pcd, .ply)

@@ -67,7 +67,7 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
       {"visual.estimate_extrinsic_correction", "estimate one rigid correction of lidar_from_cam shared by all priors",
        &v.estimate_extrinsic_correction},
       {"visual.extrinsic_prior_deg", "prior sigma of that correction (deg): the extrinsic's uncertainty", &v.extrinsic_prior_deg},
-      {"visual.extrinsic_prior_m", "prior sigma of that correction (m): held unless raised (README, Visual BA)",
+      {"visual.extrinsic_prior_m", "prior sigma of that correction (m): held unless raised (docs/method.md, Visual BA)",
        &v.extrinsic_prior_m},
       {"visual.common_offset_prior_m", "per-frame deviations from the priors kept zero-mean to this sigma (m)",
        &v.common_offset_prior_m},

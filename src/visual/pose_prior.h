@@ -25,7 +25,7 @@ ceres::CostFunction* MakeCorrectedPosePriorCost(const Rigid3d& prior_cam_from_wo
 // psi = s tanh(./s) per world axis (s = saturation_m). Parameter blocks: x_0 .. x_{n-1} (7 each),
 // then D (7). It separates the two jobs: D moves the cameras as a whole (a wrong extrinsic), the
 // per-frame priors let them move relative to each other; without it a common shift of all
-// cameras costs only n / sigma_prior^2, which photometric biases outweigh (README, Visual BA).
+// cameras costs only n / sigma_prior^2, which photometric biases outweigh (docs/method.md, Visual BA).
 // psi saturates so that one frame far off (its observations lost) cannot pay for a common shift
 // of all the others by moving the other way; near zero it is the plain deviation.
 ceres::CostFunction* MakeCommonOffsetPriorCost(const std::vector<Rigid3d>& prior_cam_from_world, double sigma_m,

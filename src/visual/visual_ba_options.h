@@ -49,7 +49,7 @@ struct VisualBAOptions {
   // lidar_from_cam; its own prior is the extrinsic's calibration uncertainty. Rotation errors of
   // a degree are common and photometrically well observed. The translation is held by default:
   // measured on five simulated streets, the photometric optimum of a common camera shift against
-  // the LiDAR map sits 1-14 cm from the truth (blur and patch-edge biases, README, Visual BA), so
+  // the LiDAR map sits 1-14 cm from the truth (blur and patch-edge biases, docs/method.md, Visual BA), so
   // it is no evidence to move a calibrated extrinsic by. Raise it to refine the translation.
   bool estimate_extrinsic_correction = true;
   double extrinsic_prior_deg = 3.0;
