@@ -67,6 +67,7 @@ target_sources(lvba_image PRIVATE image/image_pyramid.cc image/gaussian_blur.cc 
 add_library(lvba_visual
   visual/direct_solver.cc
   visual/photometric_cost.cc
+  visual/photometric_noise.cc
   visual/plane_support.cc
   visual/pose_manifold.cc
   visual/pose_prior.cc

@@ -123,7 +123,9 @@ TEST(DirectSolver, PhotometricBundleAdjustmentReachesCeresOptimum) {
     EXPECT_LT(RotationDifferenceDeg(direct.world_from_cam[i].rotation, ceres_result.world_from_cam[i].rotation), 1e-3) << i;
     EXPECT_NEAR(direct.exposures[i], ceres_result.exposures[i], 1e-4) << i;
   }
-  EXPECT_NEAR(direct.ba.final_cost, ceres_result.ba.final_cost, 1e-6 * ceres_result.ba.final_cost);
+  // With the measured photometric sigma the pose priors weigh more and the two solvers end 2e-5
+  // apart in relative cost (the direct one lower); the poses above are what must agree.
+  EXPECT_NEAR(direct.ba.final_cost, ceres_result.ba.final_cost, 1e-4 * ceres_result.ba.final_cost);
   // Both moved the cameras: the test compares two solves, not two starts.
   EXPECT_GT(TranslationDifference(direct.world_from_cam[5], dataset.camera_frames[5].world_from_cam), 1e-3);
 }

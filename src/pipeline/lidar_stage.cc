@@ -63,6 +63,11 @@ LidarStageResult RunLidarStage(const Dataset& dataset, const LidarStageOptions& 
                                              result.world_from_lidar, options.plane_point_spacing);
     for (const std::string& w : result.ba.warnings) result.warnings.push_back(w);
   }
+  result.scan_points_world.resize(m);
+  for (size_t j = 0; j < m; ++j) {
+    result.scan_points_world[j].reserve(scans[j].size());
+    for (const Eigen::Vector3d& x : scans[j]) result.scan_points_world[j].push_back((result.world_from_lidar[j] * x).cast<float>());
+  }
   std::vector<double> camera_times, lidar_times;
   std::vector<Rigid3d> cams;
   for (const CameraFrame& f : dataset.camera_frames) camera_times.push_back(f.timestamp), cams.push_back(f.world_from_cam);

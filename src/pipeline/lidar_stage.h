@@ -28,6 +28,9 @@ struct LidarStageResult {
   std::vector<Rigid3d> world_from_cam;    // per dataset camera frame, after eq. (1)
   LidarBAResult ba;
   std::vector<PlanePoint> plane_points;
+  // Every kept (downsampled) scan point in the world frame at the optimised poses, per LiDAR
+  // frame: the visual BA's occlusion test needs the surfaces that are not planes (trees, poles).
+  std::vector<std::vector<Eigen::Vector3f>> scan_points_world;
   std::unique_ptr<VisibilityMap> visibility;
   size_t scan_points = 0, dropped_non_finite = 0;
   std::vector<std::string> warnings;

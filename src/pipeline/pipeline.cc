@@ -84,6 +84,9 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
     result.global_points = visual->ba.global_points;
     result.residual_blocks = visual->ba.residual_blocks;
     result.visual_lm_iterations = visual->ba.iterations;
+    result.photometric_sigma = visual->ba.noise.sigma;
+    result.photometric_spread = visual->ba.noise.residual_spread;
+    result.photometric_redundancy = visual->ba.noise.redundancy;
     result.flagged_frames = visual->ba.flagged_frames;
     result.extrinsic_correction = visual->ba.prior_correction;
     result.refined_lidar_from_cam = d.rig.lidar_from_cam * visual->ba.prior_correction.Inverse();

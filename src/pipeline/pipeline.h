@@ -26,6 +26,8 @@ struct RunResult {
   size_t plane_voxels = 0, plane_points = 0, local_points = 0, global_points = 0, residual_blocks = 0;
   double plane_point_fraction = 0;
   int lidar_lm_iterations = 0, visual_lm_iterations = 0;
+  // The visual BA's measured photometric sigma at full resolution and its parts (photometric_noise.h).
+  double photometric_sigma = 0, photometric_spread = 0, photometric_redundancy = 0;
   std::vector<uint32_t> flagged_frames;
   // LiDAR BA guards: false when it kept the input poses; scans held at their input pose.
   bool lidar_ba_optimised = false;

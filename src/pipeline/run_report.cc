@@ -51,6 +51,9 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
                  {"residual_blocks", r.residual_blocks},
                  {"lidar_lm_iterations", r.lidar_lm_iterations},
                  {"visual_lm_iterations", r.visual_lm_iterations}};
+  j["photometric_noise"] = {{"sigma", r.photometric_sigma},
+                            {"residual_spread", r.photometric_spread},
+                            {"redundancy", r.photometric_redundancy}};
   j["flagged_frames"] = r.flagged_frames;
   j["guards"] = {{"lidar_ba_optimised", r.lidar_ba_optimised},
                  {"lidar_ba_skipped", options.lidar.skip_ba},

@@ -26,6 +26,7 @@ VisualFrames LoadVisualFrames(const Dataset& dataset, const LidarStageResult& li
   frames.camera = &dataset.rig.camera;
   frames.pyramids.resize(n);
   frames.plane_points = &lidar.plane_points;
+  frames.scan_points = &lidar.scan_points_world;
   frames.visibility = lidar.visibility.get();
   {
     Progress progress("visual: image pyramids", n);

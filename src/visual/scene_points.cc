@@ -150,6 +150,22 @@ std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const st
       float& z = zbuffer[size_t(px.y() / 2) * zw + size_t(px.x() / 2)];
       z = std::min(z, static_cast<float>(pc.z()));
     }
+    // Surfaces that are not planes (trees, poles, people) hide planes too: without them a wall
+    // patch behind a tree passes the tests below and its texture, nearer than its plane, biases
+    // the poses.
+    if (frames.scan_points != nullptr) {
+      for (int s = nl - o.lidar_window; s <= nl + o.lidar_window; ++s) {
+        if (s < 0 || s >= static_cast<int>(frames.scan_points->size())) continue;
+        for (const Eigen::Vector3f& x : (*frames.scan_points)[s]) {
+          const Eigen::Vector3d pc = cam_from_world[i] * x.cast<double>();
+          if (pc.z() < 0.3) continue;
+          const Eigen::Vector2d px = camera.ImgFromCam(pc) / scale;
+          if (!(px.x() >= 0 && px.y() >= 0 && px.x() < w && px.y() < h)) continue;
+          float& z = zbuffer[size_t(px.y() / 2) * zw + size_t(px.x() / 2)];
+          z = std::min(z, static_cast<float>(pc.z()));
+        }
+      }
+    }
     const std::vector<float> dog = DogImage(image);
     const int cells_x = (w + o.grid_cell - 1) / o.grid_cell;
     // A patch must lie on its point's plane: every z-buffer cell under it holds LiDAR depth that

@@ -37,6 +37,9 @@ struct VisualFrames {
   std::vector<ImagePyramid> pyramids;          // per camera frame
   std::vector<uint32_t> nearest_lidar;         // per camera frame
   const std::vector<PlanePoint>* plane_points = nullptr;
+  // All scan points (world frame) per LiDAR frame, for occlusion only; may be null (then only the
+  // plane points occlude).
+  const std::vector<std::vector<Eigen::Vector3f>>* scan_points = nullptr;
   const VisibilityMap* visibility = nullptr;   // may be null (then no global points)
 };
 

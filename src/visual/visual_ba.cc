@@ -11,15 +11,18 @@
 
 #include "util/progress.h"
 #include "visual/direct_solver.h"
+#include "visual/photometric_noise.h"
 #include "visual/pose_manifold.h"
 #include "visual/pose_prior.h"
 
 namespace lvba {
 namespace {
 
-ceres::LossFunction* MakeLoss(const VisualBAOptions& o, int residuals) {
+// `spread_in_sigmas`: one residual's spread in units of the sigma the residuals are divided by (1
+// for a fixed sigma; 1 / sqrt(redundancy) for a measured one, photometric_noise.h).
+ceres::LossFunction* MakeLoss(const VisualBAOptions& o, int residuals, double spread_in_sigmas) {
   // The scale is per residual; a patch block's squared norm adds `residuals` of them.
-  const double s = o.loss_scale * std::sqrt(double(residuals));
+  const double s = o.loss_scale * spread_in_sigmas * std::sqrt(double(residuals));
   if (o.loss == "huber") return new ceres::HuberLoss(s);
   if (o.loss == "cauchy") return new ceres::CauchyLoss(s);
   return nullptr;
@@ -146,25 +149,48 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
     if (!MakeReferencePatch(sp, rec->GetImage(sp.reference).cam_from_world, frames, level, options_.patch_size, patch.get())) continue;
     patches.emplace_back(pid, std::move(patch));
   }
+  struct Pair {
+    const ReferencePatch* patch;
+    image_t ref, target;
+  };
+  std::vector<Pair> pairs;
+  for (const auto& [pid, patch] : patches) {
+    const Point3D& point = rec->GetPoint3D(pid);
+    const image_t ref = point.track[0].image_id;
+    for (size_t k = 1; k < point.track.size(); ++k) {
+      const image_t target = point.track[k].image_id;
+      if (config_.images.count(ref) && config_.images.count(target)) pairs.push_back({patch.get(), ref, target});
+    }
+  }
+  auto make_cost = [&](const Pair& p, double sigma) {
+    return new PhotometricCost(p.patch, &frames.pyramids[p.target].Level(level), frames.camera, level, sigma);
+  };
+  report.noise.sigma = report.noise.residual_spread = options_.photometric_sigma;
+  if (options_.measure_photometric_noise && !pairs.empty()) {
+    std::vector<std::unique_ptr<PhotometricCost>> unit(pairs.size());
+    std::vector<const PhotometricCost*> costs(pairs.size());
+    std::vector<std::vector<const double*>> parameters(pairs.size());
+    for (size_t b = 0; b < pairs.size(); ++b) {
+      unit[b].reset(make_cost(pairs[b], 1.0));
+      costs[b] = unit[b].get();
+      const Pair& p = pairs[b];
+      parameters[b] = {poses[p.ref].data(), poses[p.target].data(), &exposures[p.ref], &exposures[p.target]};
+    }
+    report.noise = EstimatePhotometricNoise(costs, parameters, options_.photometric_sigma);
+  }
+  const double spread_in_sigmas = report.noise.residual_spread / report.noise.sigma;
   Backend problem;
   struct Block {
     typename Backend::Id id;
     image_t ref, target;
   };
   std::vector<Block> blocks;
-  for (const auto& [pid, patch] : patches) {
-    const Point3D& point = rec->GetPoint3D(pid);
-    const image_t ref = point.track[0].image_id;
-    for (size_t k = 1; k < point.track.size(); ++k) {
-      const image_t target = point.track[k].image_id;
-      if (!config_.images.count(ref) || !config_.images.count(target)) continue;
-      for (image_t id : {ref, target}) problem.AddPose(poses[id].data()), problem.AddScalar(&exposures[id]);
-      auto* cost = new PhotometricCost(patch.get(), &frames.pyramids[target].Level(level), frames.camera, level,
-                                       options_.photometric_sigma);
-      const auto id = problem.Add(cost, MakeLoss(options_, cost->num_residuals()),
-                                  {poses[ref].data(), poses[target].data(), &exposures[ref], &exposures[target]});
-      blocks.push_back({id, ref, target});
-    }
+  for (const Pair& p : pairs) {
+    for (image_t id : {p.ref, p.target}) problem.AddPose(poses[id].data()), problem.AddScalar(&exposures[id]);
+    auto* cost = make_cost(p, report.noise.sigma);
+    const auto id = problem.Add(cost, MakeLoss(options_, cost->num_residuals(), spread_in_sigmas),
+                                {poses[p.ref].data(), poses[p.target].data(), &exposures[p.ref], &exposures[p.target]});
+    blocks.push_back({id, p.ref, p.target});
   }
   report.residual_blocks = blocks.size();
   report.blocks_per_image.assign(n, 0);
@@ -292,6 +318,7 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
       const AdjusterReport report = adjuster.Solve(frames, level, priors, &rec, &result.prior_correction);
       if (first) result.initial_cost = report.initial_cost, first = false;
       result.final_cost = report.final_cost;
+      result.noise = report.noise;
       result.iterations += report.iterations;
       result.local_points = points.size();
       result.global_points = std::count_if(points.begin(), points.end(), [](const ScenePoint& p) { return p.global; });

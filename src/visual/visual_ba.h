@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "scene/reconstruction.h"
+#include "visual/photometric_noise.h"
 #include "visual/scene_points.h"
 #include "visual/visual_ba_options.h"
 
@@ -32,6 +33,7 @@ struct VisualBAConfig {
 };
 
 struct AdjusterReport {
+  PhotometricNoise noise;  // the sigma the photometric residuals were divided by, and its parts
   double initial_cost = 0, final_cost = 0;
   int iterations = 0;
   size_t residual_blocks = 0, outlier_blocks = 0;
@@ -65,6 +67,7 @@ struct VisualBAResult {
   size_t local_points = 0, global_points = 0, residual_blocks = 0;
   int iterations = 0;
   double initial_cost = 0, final_cost = 0;
+  PhotometricNoise noise;                // of the last solve (full resolution)
   std::vector<uint32_t> flagged_frames;  // kept their input pose (guard)
   // Set when no frame could be refined (no scene points: textureless images or no plane points):
   // every pose is the input pose and the run is degraded.

@@ -35,8 +35,13 @@ struct VisualBAOptions {
   int window = 3;                  // local visibility: targets within +-3 frames (II-C-2)
   bool global_points = true;       // II-C-3; --no-global-points is the paper's "w/o GSP"
   bool estimate_exposure = true;   // Appendix A; --no-exposure is "w/o RET" (all eps = 1)
-  // Image noise (8-bit levels): photometric residuals are divided by it, so they and the pose
-  // prior are both in units of their standard deviation.
+  // The photometric residuals are divided by a standard deviation so that they and the pose
+  // priors are both in units of their uncertainty. Measured (default): from the residuals at the
+  // start of each solve, their spread times the square root of their redundancy within a patch
+  // (visual/photometric_noise.h); on the KITTI sample it comes out near 20 levels where the image
+  // noise is about 2, and the visual BA's pose changes stop costing 0.2 dB of map quality
+  // (docs/method.md, Visual BA). Otherwise photometric_sigma (8-bit levels) is used as given.
+  bool measure_photometric_noise = true;
   double photometric_sigma = 2.0;
   std::string loss = "huber";      // huber | cauchy | none, on each patch's squared residual norm
   double loss_scale = 3.0;         // in sigmas per residual (scaled by the patch's residual count)
