@@ -11,6 +11,7 @@ add_library(lvba_core
   util/peak_memory.cc
   util/run_log.cc
   util/process_pool.cc
+  geometry/pose_noise.cc
   geometry/rigid3.cc
   geometry/timed_pose.cc
   camera/camera_model.cc

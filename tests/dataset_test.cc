@@ -147,6 +147,37 @@ TEST_F(FolderDataset, FrameRangeAndKeyframes) {
   EXPECT_THROW(LoadDataset(Source(), o), OptionError);
 }
 
+TEST_F(FolderDataset, PerturbedCamerasGetTheSimulatorsNoiseTheSameForAChunk) {
+  DatasetLoadOptions o = AllFrames();
+  const Dataset clean = LoadDataset(Source(), o);
+  o.perturb_cameras_m = 0.1, o.perturb_cameras_deg = 1.0;
+  const Dataset noisy = LoadDataset(Source(), o);
+  ASSERT_EQ(noisy.camera_frames.size(), clean.camera_frames.size());
+  double moved = 0, turned = 0;
+  for (size_t i = 0; i < clean.camera_frames.size(); ++i) {
+    const Rigid3d& a = clean.camera_frames[i].world_from_cam;
+    const Rigid3d& b = noisy.camera_frames[i].world_from_cam;
+    moved += TranslationDifference(a, b) / clean.camera_frames.size();
+    turned += RotationDifferenceDeg(a.rotation, b.rotation) / clean.camera_frames.size();
+    EXPECT_GT(TranslationDifference(a, b), 1e-4) << i;
+  }
+  // Each axis N(0, s / sqrt(3)): the norms average about 0.92 s.
+  EXPECT_GT(moved, 0.04);
+  EXPECT_LT(moved, 0.16);
+  EXPECT_GT(turned, 0.4);
+  EXPECT_LT(turned, 1.6);
+  EXPECT_EQ(clean.lidar_frames[3].world_from_lidar.translation, noisy.lidar_frames[3].world_from_lidar.translation);
+  // A chunk (frames 2-4) draws the same errors for its images as the whole recording.
+  ParseFrameRange("2:5", &o);
+  const Dataset chunk = LoadDataset(Source(), o);
+  ASSERT_EQ(chunk.camera_frames.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(chunk.camera_frames[i].world_from_cam.translation, noisy.camera_frames[2 + i].world_from_cam.translation);
+  }
+  o.perturb_cameras_m = -1;
+  EXPECT_THROW(LoadDataset(Source(), o), OptionError);
+}
+
 TEST_F(FolderDataset, CountMismatchesNameBothFiles) {
   TempDir dir;
   const std::string copy = Copy(dir);

@@ -65,16 +65,6 @@ void AddConvertModel(CLI::App* app) {
   });
 }
 
-// "A,B" -> two numbers, for options like --pose-noise T_M,R_DEG.
-std::pair<double, double> ParsePair(const std::string& text, const std::string& option) {
-  const size_t comma = text.find(',');
-  double a, b;
-  if (comma == std::string::npos || !ParseDouble(text.substr(0, comma), &a) || !ParseDouble(text.substr(comma + 1), &b)) {
-    throw OptionError(option + ": expected two numbers 'A,B', got '" + text + "'");
-  }
-  return {a, b};
-}
-
 void AddSimulate(CLI::App* app) {
   auto* cmd = app->add_subcommand("simulate",
                                   "Simulate a LiDAR + camera rig in a textured scene; writes the lvba folder "

@@ -2,6 +2,7 @@
 // The dataset options every command that reads a dataset shares (--dataset, --format, --frames, ...).
 
 #include <string>
+#include <utility>
 
 #include "dataset/dataset_loader.h"
 
@@ -12,9 +13,12 @@ class App;
 namespace lvba {
 
 struct DatasetArgs {
-  std::string dir, frames;
+  std::string dir, frames, perturb_cameras;
   DatasetLoadOptions load;
 };
+
+// "A,B" -> two numbers, for options like --pose-noise T_M,R_DEG; OptionError naming `option`.
+std::pair<double, double> ParsePair(const std::string& text, const std::string& option);
 
 void AddDatasetOptions(CLI::App* cmd, DatasetArgs* args);
 Dataset LoadFromArgs(DatasetArgs* args);

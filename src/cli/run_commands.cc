@@ -65,6 +65,7 @@ std::vector<std::string> ChildArgs(const RunSwitches& s, const DatasetArgs& data
   if (!data.load.initial_poses.empty()) {
     args.insert(args.end(), {"--initial-poses", std::filesystem::absolute(data.load.initial_poses).string()});
   }
+  if (!data.perturb_cameras.empty()) args.insert(args.end(), {"--perturb-cameras", data.perturb_cameras});
   return args;
 }
 

@@ -2,11 +2,13 @@
 
 #include <filesystem>
 #include <map>
+#include <random>
 
 #include "dataset/fastlivo2.h"
 #include "dataset/folder_format.h"
 #include "dataset/kitti_odometry.h"
 #include "dataset/kitti_raw.h"
+#include "geometry/pose_noise.h"
 #include "image/image_io.h"
 #include "util/error.h"
 #include "util/nearest_in_time.h"
@@ -90,6 +92,7 @@ std::string DatasetLoadOptions::Check() const {
   if (last_frame >= 0 && last_frame <= first_frame) return "the frame range a:b needs b > a";
   if (!(keyframe_distance >= 0)) return "keyframe_distance must be >= 0";
   if (!(keyframe_rotation_deg >= 0)) return "keyframe_rotation_deg must be >= 0";
+  if (!(perturb_cameras_m >= 0) || !(perturb_cameras_deg >= 0)) return "--perturb-cameras needs M,DEG >= 0";
   return "";
 }
 
@@ -189,6 +192,16 @@ Dataset LoadDataset(const std::string& dir, const DatasetLoadOptions& options) {
   if (dataset.lidar_frames.empty()) throw FormatError(dir + ": no LiDAR frames");
   if (dataset.camera_frames.empty()) throw FormatError(dir + ": no camera frames");
   SelectFrames(options, &dataset);
+  if (options.perturb_cameras_m > 0 || options.perturb_cameras_deg > 0) {
+    for (CameraFrame& frame : dataset.camera_frames) {
+      // Seeded by the image's name (FNV-1a), so a chunk's run draws the same error for an image
+      // as the whole run does.
+      uint32_t seed = 2166136261u;
+      for (unsigned char c : frame.name) seed = (seed ^ c) * 16777619u;
+      std::mt19937 rng(seed);
+      frame.world_from_cam = frame.world_from_cam * RandomPoseError(&rng, options.perturb_cameras_m, options.perturb_cameras_deg, true);
+    }
+  }
   if (options.validate_images) ValidateImages(&dataset);
   return dataset;
 }

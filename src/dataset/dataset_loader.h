@@ -34,6 +34,10 @@ struct DatasetLoadOptions {
   double keyframe_rotation_deg = 2.0;
   // Decode every kept image once to check it is readable and of the rig's size.
   bool validate_images = true;
+  // `lvba simulate`'s pose noise (geometry/pose_noise.h, Gaussian, in the camera frame, seeded by
+  // the image name) applied to every kept camera's input pose: a bad start on real data
+  // (--perturb-cameras).
+  double perturb_cameras_m = 0, perturb_cameras_deg = 0;
 
   // Empty when valid, else which option is out of range.
   std::string Check() const;

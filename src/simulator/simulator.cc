@@ -6,6 +6,7 @@
 #include <random>
 
 #include "dataset/folder_format.h"
+#include "geometry/pose_noise.h"
 #include "image/image_io.h"
 #include "lidar/scan_io.h"
 #include "simulator/lidar_model.h"
@@ -31,21 +32,6 @@ double Gaussian(uint64_t seed, uint64_t stream, uint64_t index) {
   const double u1 = ((a >> 11) + 0.5) * (1.0 / 9007199254740992.0);
   const double u2 = (b >> 11) * (1.0 / 9007199254740992.0);
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
-}
-
-// A rigid error of the given size: rotation of `deg` about a random axis, translation of `m` in a
-// random direction (sizes drawn per axis as Gaussians of that sigma when `gaussian`).
-Rigid3d RandomError(std::mt19937* rng, double m, double deg, bool gaussian) {
-  std::normal_distribution<double> n(0, 1);
-  Eigen::Vector3d axis(n(*rng), n(*rng), n(*rng)), dir(n(*rng), n(*rng), n(*rng));
-  double angle = deg * M_PI / 180.0, dist = m;
-  if (gaussian) {
-    // Per-axis sigma: the vector's norm has the given expected size scale.
-    const Eigen::Vector3d r = axis * (angle / std::sqrt(3.0)), t = dir * (m / std::sqrt(3.0));
-    angle = r.norm();
-    return Rigid3d(angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, r / angle)) : Eigen::Quaterniond::Identity(), t);
-  }
-  return Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized())), dist * dir.normalized());
 }
 
 Rigid3d NominalLidarFromCam(const std::string& trajectory) {
@@ -156,7 +142,7 @@ SimulationSummary Simulate(const SimulatorOptions& options, const std::string& o
   camera.params = {focal, focal, 0.5 * options.width, 0.5 * options.height};
   const Rigid3d lidar_from_cam_true = NominalLidarFromCam(options.trajectory);
   dataset.rig.lidar_from_cam =
-      lidar_from_cam_true * RandomError(&rng, options.extrinsic_error_m, options.extrinsic_error_deg, false);
+      lidar_from_cam_true * RandomPoseError(&rng, options.extrinsic_error_m, options.extrinsic_error_deg, false);
   dataset.ground_truth = GroundTruth();
   GroundTruth& gt = *dataset.ground_truth;
 
@@ -177,8 +163,8 @@ SimulationSummary Simulate(const SimulatorOptions& options, const std::string& o
     const double t_cam = t_lidar + 0.2 * dt;  // the camera fires a little after the LiDAR frame starts
     const Rigid3d world_from_lidar = trajectory.WorldFromBody(t_lidar);
     const Rigid3d world_from_cam = trajectory.WorldFromBody(t_cam) * lidar_from_cam_true;
-    if (i > 0) drift = drift * RandomError(&rng, options.lidar_drift_m, options.lidar_drift_deg, true);
-    const Rigid3d pose_error = RandomError(&rng, options.pose_noise_m, options.pose_noise_deg, true);
+    if (i > 0) drift = drift * RandomPoseError(&rng, options.lidar_drift_m, options.lidar_drift_deg, true);
+    const Rigid3d pose_error = RandomPoseError(&rng, options.pose_noise_m, options.pose_noise_deg, true);
 
     const std::string scan_path = root + "/lidar/scans/" + FrameName(i, ".bin");
     const Scan scan = CastScan(scene, options.lidar, world_from_lidar, options.seed, i);
