@@ -160,7 +160,15 @@ TEST(RunConfig, DefaultConfigIsAValidConfigAndKeysApply) {
   std::ofstream(dir / "some.yaml") << "visual:\n  alpha3: 0.7\n  loss: cauchy\nlidar:\n  root_voxel_sizes: [3, 1.5]\n";
   ApplyConfigFile(dir / "some.yaml", &o);
   EXPECT_EQ(o.visual.alpha3, 0.7);
-  EXPECT_EQ(o.visual.loss, "cauchy");
+  EXPECT_EQ(o.visual.loss, LossFunctionType::kCauchy);
+  std::ofstream(dir / "bad.yaml") << "visual:\n  loss: tukey\n";
+  try {
+    ApplyConfigFile(dir / "bad.yaml", &o);
+    ADD_FAILURE() << "an unknown loss name was accepted";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected huber, cauchy or none, got 'tukey'"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(o.lidar.ba.root_voxel_sizes, (std::vector<double>{3, 1.5}));
 }
 

@@ -111,6 +111,10 @@ struct Setter {
   void operator()(int* v) const { *v = Scalar<int>(path, key, node, "an integer"); }
   void operator()(bool* v) const { *v = Scalar<bool>(path, key, node, "true or false"); }
   void operator()(std::string* v) const { *v = Scalar<std::string>(path, key, node, "a string"); }
+  void operator()(LossFunctionType* v) const {
+    const std::string name = Scalar<std::string>(path, key, node, "huber, cauchy or none");
+    if (!LossFunctionTypeFromName(name, v)) Fail(path, node, key + ": expected huber, cauchy or none, got '" + name + "'");
+  }
   void operator()(std::vector<double>* v) const {
     if (!node.IsSequence()) Fail(path, node, key + ": expected a list of numbers like [2.0, 1.0]");
     v->clear();
@@ -140,6 +144,7 @@ struct Printer {
   void operator()(int* v) const { s << *v; }
   void operator()(bool* v) const { s << (*v ? "true" : "false"); }
   void operator()(std::string* v) const { s << *v; }
+  void operator()(LossFunctionType* v) const { s << LossFunctionTypeName(*v); }
   void operator()(std::vector<double>* v) const {
     s << "[";
     for (size_t i = 0; i < v->size(); ++i) s << (i ? ", " : "") << std::setprecision(10) << (*v)[i];

@@ -18,16 +18,6 @@
 namespace lvba {
 namespace {
 
-// `spread_in_sigmas`: one residual's spread in units of the sigma the residuals are divided by (1
-// for a fixed sigma; 1 / sqrt(redundancy) for a measured one, photometric_noise.h).
-ceres::LossFunction* MakeLoss(const VisualBAOptions& o, int residuals, double spread_in_sigmas) {
-  // The scale is per residual; a patch block's squared norm adds `residuals` of them.
-  const double s = o.loss_scale * spread_in_sigmas * std::sqrt(double(residuals));
-  if (o.loss == "huber") return new ceres::HuberLoss(s);
-  if (o.loss == "cauchy") return new ceres::CauchyLoss(s);
-  return nullptr;
-}
-
 // MakeCommonOffsetPriorCost over each run of common_offset_window consecutive free images.
 template <typename Backend>
 void AddCommonOffsetPriors(const VisualBAOptions& options, const std::vector<Rigid3d>& priors,
@@ -51,6 +41,28 @@ void AddCommonOffsetPriors(const VisualBAOptions& options, const std::vector<Rig
                 nullptr, blocks);
     if (end == free.size()) break;
   }
+}
+
+// Outlier rejection, a step of its own between two solves: removes the photometric blocks whose
+// cost is above factor^2 times the median block cost; returns how many it removed.
+template <typename Backend, typename Block>
+size_t RemoveOutlierBlocks(double factor, const std::vector<Block>& blocks, Backend* problem,
+                           std::vector<size_t>* blocks_per_image) {
+  if (blocks.empty()) return 0;
+  std::vector<double> costs(blocks.size());
+  for (size_t b = 0; b < blocks.size(); ++b) costs[b] = problem->BlockCost(blocks[b].id);
+  std::vector<double> sorted = costs;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double limit = factor * factor * sorted[sorted.size() / 2];
+  size_t removed = 0;
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    if (costs[b] > limit) {
+      problem->Remove(blocks[b].id);
+      --(*blocks_per_image)[blocks[b].ref], --(*blocks_per_image)[blocks[b].target];
+      ++removed;
+    }
+  }
+  return removed;
 }
 
 // The two solvers behind one face, so that the problem is built once (DirectProblem mirrors
@@ -188,7 +200,7 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
   for (const Pair& p : pairs) {
     for (image_t id : {p.ref, p.target}) problem.AddPose(poses[id].data()), problem.AddScalar(&exposures[id]);
     auto* cost = make_cost(p, report.noise.sigma);
-    const auto id = problem.Add(cost, MakeLoss(options_, cost->num_residuals(), spread_in_sigmas),
+    const auto id = problem.Add(cost, options_.CreateLossFunction(cost->num_residuals(), spread_in_sigmas),
                                 {poses[p.ref].data(), poses[p.target].data(), &exposures[p.ref], &exposures[p.target]});
     blocks.push_back({id, p.ref, p.target});
   }
@@ -226,19 +238,7 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
   DirectSolverSummary summary = problem.Solve(options_);
   report.initial_cost = summary.initial_cost;
   report.iterations = summary.successful_steps;
-  // Outlier rejection: drop blocks far above the median residual and solve again.
-  std::vector<double> costs(blocks.size());
-  for (size_t b = 0; b < blocks.size(); ++b) costs[b] = problem.BlockCost(blocks[b].id);
-  std::vector<double> sorted = costs;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double limit = options_.outlier_factor * options_.outlier_factor * sorted[sorted.size() / 2];
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    if (costs[b] > limit) {
-      problem.Remove(blocks[b].id);
-      --report.blocks_per_image[blocks[b].ref], --report.blocks_per_image[blocks[b].target];
-      ++report.outlier_blocks;
-    }
-  }
+  report.outlier_blocks = RemoveOutlierBlocks(options_.outlier_factor, blocks, &problem, &report.blocks_per_image);
   if (report.outlier_blocks > 0) {
     summary = problem.Solve(options_);
     report.iterations += summary.successful_steps;

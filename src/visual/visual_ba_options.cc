@@ -1,6 +1,37 @@
 #include "visual/visual_ba_options.h"
 
+#include <ceres/loss_function.h>
+
+#include <cmath>
+
 namespace lvba {
+
+bool LossFunctionTypeFromName(const std::string& name, LossFunctionType* type) {
+  if (name == "none") return *type = LossFunctionType::kTrivial, true;
+  if (name == "huber") return *type = LossFunctionType::kHuber, true;
+  if (name == "cauchy") return *type = LossFunctionType::kCauchy, true;
+  return false;
+}
+
+std::string LossFunctionTypeName(LossFunctionType type) {
+  switch (type) {
+    case LossFunctionType::kTrivial: return "none";
+    case LossFunctionType::kHuber: return "huber";
+    case LossFunctionType::kCauchy: return "cauchy";
+  }
+  return "none";
+}
+
+ceres::LossFunction* VisualBAOptions::CreateLossFunction(int residuals, double spread_in_sigmas) const {
+  // The scale is per residual; a patch block's squared norm adds `residuals` of them.
+  const double s = loss_scale * spread_in_sigmas * std::sqrt(double(residuals));
+  switch (loss) {
+    case LossFunctionType::kTrivial: return nullptr;
+    case LossFunctionType::kHuber: return new ceres::HuberLoss(s);
+    case LossFunctionType::kCauchy: return new ceres::CauchyLoss(s);
+  }
+  return nullptr;
+}
 
 std::string VisualBAOptions::Check() const {
   if (pyramid_levels < 1 || pyramid_levels > 6) return "pyramid_levels must be in [1, 6]";
@@ -15,7 +46,6 @@ std::string VisualBAOptions::Check() const {
     if (!(a >= 0 && a < 1)) return "alpha0..alpha2 must be in [0, 1)";
   }
   if (!(alpha3 >= -1 && alpha3 < 1)) return "alpha3 must be in [-1, 1)";
-  if (loss != "huber" && loss != "cauchy" && loss != "none") return "loss must be huber, cauchy or none";
   if (!(loss_scale > 0) || !(outlier_factor > 1)) return "loss_scale must be > 0 and outlier_factor > 1";
   if (!(photometric_sigma > 0)) return "photometric_sigma must be positive";
   if (!(prior_rotation_deg > 0) || !(prior_translation_m > 0)) return "prior sigmas must be positive";

@@ -3,7 +3,16 @@
 
 #include <string>
 
+namespace ceres {
+class LossFunction;
+}
+
 namespace lvba {
+
+enum class LossFunctionType { kTrivial, kHuber, kCauchy };
+// "none", "huber", "cauchy" (the config's names); false for any other name.
+bool LossFunctionTypeFromName(const std::string& name, LossFunctionType* type);
+std::string LossFunctionTypeName(LossFunctionType type);
 
 struct VisualBAOptions {
   int pyramid_levels = 3;          // coarse-to-fine levels (II-C-5); level 0 is full resolution
@@ -43,8 +52,9 @@ struct VisualBAOptions {
   // (docs/method.md, Visual BA). Otherwise photometric_sigma (8-bit levels) is used as given.
   bool measure_photometric_noise = true;
   double photometric_sigma = 2.0;
-  std::string loss = "huber";      // huber | cauchy | none, on each patch's squared residual norm
-  double loss_scale = 3.0;         // in sigmas per residual (scaled by the patch's residual count)
+  // Robust loss on each patch's squared residual norm (config: huber | cauchy | none).
+  LossFunctionType loss = LossFunctionType::kHuber;
+  double loss_scale = 3.0;         // in residual spreads per residual (scaled by the patch's residual count)
   double outlier_factor = 3.0;     // blocks with RMS above this times the median are dropped
   // Pose prior towards world_from_lidar' * lidar_from_cam (COLMAP's pose-prior adjuster shape):
   // keeps the nearly unobservable directions (a common roll on a straight drive) from creeping.
@@ -70,6 +80,11 @@ struct VisualBAOptions {
   int min_residuals_per_frame = 10;
 
   std::string Check() const;
+
+  // The loss of one patch block of `residuals` residuals whose spread is `spread_in_sigmas` in
+  // units of the sigma they are divided by (1 for a fixed sigma, 1 / sqrt(redundancy) for a
+  // measured one, visual/photometric_noise.h). Null for kTrivial; the caller owns it.
+  ceres::LossFunction* CreateLossFunction(int residuals, double spread_in_sigmas) const;
 };
 
 }  // namespace lvba

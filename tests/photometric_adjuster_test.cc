@@ -1,0 +1,81 @@
+// PhotometricBundleAdjuster in the manner of COLMAP's bundle_adjustment_test.cc: exact counts of
+// what the problem holds, and constant parameter blocks left bit for bit as they were.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pipeline/lidar_stage.h"
+#include "pipeline/visual_stage.h"
+#include "support/simulated_dataset.h"
+#include "support/temp_dir.h"
+#include "visual/scene_points.h"
+#include "visual/visual_ba.h"
+
+namespace lvba {
+namespace {
+
+TEST(PhotometricBundleAdjuster, CountsBlocksExactlyAndHoldsConstantBlocks) {
+  testing::TempDir dir;
+  SimulatorOptions sim = testing::SmallStreet(4, 0.03, 0.3);
+  sim.frames = 6;
+  const Dataset dataset = testing::SimulateAndLoadAllFrames(sim, dir / "sim");
+  LidarStageOptions lo;
+  lo.skip_ba = true;
+  const LidarStageResult lidar = RunLidarStage(dataset, lo);
+  VisualBAOptions options;
+  options.pyramid_levels = 1;
+  const VisualFrames frames = LoadVisualFrames(dataset, lidar, options);
+  const size_t n = dataset.camera_frames.size();
+  std::vector<Rigid3d> start(n), priors(n);
+  std::vector<std::string> names(n);
+  for (size_t i = 0; i < n; ++i) {
+    start[i] = priors[i] = lidar.world_from_cam[i].Inverse();
+    names[i] = dataset.camera_frames[i].name;
+  }
+  const std::vector<double> exposures(n, 1.0);
+  const std::vector<ScenePoint> points = GenerateScenePoints(frames, start, 0, options);
+  Reconstruction rec = ScenePointsToReconstruction(points, *frames.camera, start, exposures, names);
+
+  // Images 0-4 in the problem (5 is left out), image 2's pose and images 0 and 3's exposures held.
+  VisualBAConfig config;
+  for (image_t i = 0; i < 5; ++i) config.images.insert(i);
+  config.constant_poses = {2};
+  config.constant_exposures = {0, 3};
+  size_t expected_blocks = 0;
+  for (const auto& [id, point] : rec.Points3D()) {
+    const image_t ref = point.track[0].image_id;
+    for (size_t k = 1; k < point.track.size(); ++k) {
+      expected_blocks += config.images.count(ref) && config.images.count(point.track[k].image_id);
+    }
+  }
+  ASSERT_GT(expected_blocks, 100u);
+  const Reconstruction before = rec;
+  Rigid3d correction;
+  const AdjusterReport report = PhotometricBundleAdjuster(options, config).Solve(frames, 0, priors, &rec, &correction);
+  EXPECT_EQ(report.residual_blocks, expected_blocks);
+  EXPECT_GT(report.iterations, 0);
+  EXPECT_LT(report.final_cost, report.initial_cost);
+  size_t per_image = 0;
+  for (size_t c : report.blocks_per_image) per_image += c;
+  EXPECT_EQ(per_image, 2 * (report.residual_blocks - report.outlier_blocks));  // each block: a reference and a target
+  EXPECT_EQ(report.blocks_per_image[5], 0u);
+  // Constant and absent blocks are untouched, bit for bit; the free ones moved.
+  const Image& held = rec.GetImage(2);
+  EXPECT_EQ(held.cam_from_world.translation, before.GetImage(2).cam_from_world.translation);
+  EXPECT_EQ(held.cam_from_world.rotation.coeffs(), before.GetImage(2).cam_from_world.rotation.coeffs());
+  EXPECT_EQ(rec.GetImage(5).cam_from_world.translation, before.GetImage(5).cam_from_world.translation);
+  EXPECT_EQ(rec.GetImage(0).exposure, 1.0);
+  EXPECT_EQ(rec.GetImage(3).exposure, 1.0);
+  EXPECT_EQ(rec.GetImage(5).exposure, 1.0);
+  for (image_t i : {image_t(0), image_t(1), image_t(3), image_t(4)}) {
+    EXPECT_GT(TranslationDifference(rec.GetImage(i).cam_from_world, before.GetImage(i).cam_from_world), 1e-6) << i;
+  }
+  for (image_t i : {image_t(1), image_t(2), image_t(4)}) EXPECT_NE(rec.GetImage(i).exposure, 1.0) << i;
+  // The photometric sigma was measured: several times one residual's spread (a patch's residuals
+  // share much of their error).
+  EXPECT_GT(report.noise.redundancy, 1.0);
+  EXPECT_NEAR(report.noise.sigma, report.noise.residual_spread * std::sqrt(report.noise.redundancy), 1e-9);
+}
+
+}  // namespace
+}  // namespace lvba
