@@ -47,9 +47,10 @@ struct VisualBAOptions {
   // The photometric residuals are divided by a standard deviation so that they and the pose
   // priors are both in units of their uncertainty. Measured (default): from the residuals at the
   // start of each solve, their spread times the square root of their redundancy within a patch
-  // (visual/photometric_noise.h); on the KITTI sample it comes out near 20 levels where the image
-  // noise is about 2, and the visual BA's pose changes stop costing 0.2 dB of map quality
-  // (docs/method.md, Visual BA). Otherwise photometric_sigma (8-bit levels) is used as given.
+  // (visual/photometric_noise.h). On the KITTI sample it comes out at 36 levels where the image
+  // noise is about 2: a patch's residuals are mostly one shared model error, and counting them
+  // as independent let the photometric term overrule every pose prior (docs/method.md, Visual
+  // BA). Otherwise photometric_sigma (8-bit levels) is used as given.
   bool measure_photometric_noise = true;
   double photometric_sigma = 2.0;
   // Robust loss on each patch's squared residual norm (config: huber | cauchy | none).
