@@ -1,8 +1,7 @@
 // `lvba run` on the real KITTI raw sample (frames 0-19; bench/ runs all 51): every output is
 // written and the colorize-and-render PSNR/SSIM after the pipeline are higher than with the OXTS
-// poses it started from, and the visual BA raises both over the LiDAR BA's. Measured: 16.34/0.453
-// -> 17.53/0.499 -> 18.40/0.554. (On only the first 12 or 16 frames the visual BA's PSNR ends
-// 0.19 / 0.04 dB lower while SSIM rises: frames 0-2 lose 0.5-0.8 dB, see docs/method.md.)
+// poses it started from, and the visual BA raises both over the LiDAR BA's (exposures and poses
+// together; the pose part alone is measured by bench/pose_gain.sh, docs/method.md, Visual BA).
 
 #include <gtest/gtest.h>
 
