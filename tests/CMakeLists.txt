@@ -46,7 +46,7 @@ lvba_add_test(kitti_eval_tests data kitti_eval_test.cc kitti_lidar_ba_test.cc ki
 target_link_libraries(kitti_eval_tests PRIVATE lvba_pipeline)
 target_compile_definitions(kitti_eval_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>")
 add_dependencies(kitti_eval_tests lvba)
-lvba_add_test(evaluation_tests unit evaluation_test.cc image_metrics_test.cc)
+lvba_add_test(evaluation_tests unit evaluation_test.cc image_metrics_test.cc map_renderer_test.cc)
 # PCL's writers are the reference for our PCD/PLY readers (PCL only in this test).
 lvba_add_test(point_cloud_format_tests unit point_cloud_formats_test.cc)
 target_link_libraries(point_cloud_format_tests PRIVATE ${PCL_LIBRARIES})

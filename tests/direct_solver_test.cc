@@ -63,6 +63,20 @@ TEST(DirectSolver, FitsACurveToTheSameOptimumAsCeresWithARobustLoss) {
   EXPECT_NEAR(m_direct, 0.3, 0.03);  // and it is the right curve, outliers down-weighted
   EXPECT_NEAR(summary.final_cost, ceres_summary.final_cost, 1e-9 * (1 + ceres_summary.final_cost));
   EXPECT_LT(summary.final_cost, summary.initial_cost);
+  // Marginal variances: the inverse Gauss-Newton Hessian with the Huber weights, as Ceres'
+  // covariance estimator computes it (Huber's rho'' is 0, so its corrected Jacobian is the same).
+  ceres::Covariance::Options covariance_options;
+  ceres::Covariance covariance(covariance_options);
+  ASSERT_TRUE(covariance.Compute(std::vector<std::pair<const double*, const double*>>{{&m_ceres, &m_ceres}, {&c_ceres, &c_ceres}},
+                                 &problem));
+  for (auto [direct_value, ceres_value] : {std::pair<double*, double*>{&m_direct, &m_ceres}, {&c_direct, &c_ceres}}) {
+    double expected = 0;
+    covariance.GetCovarianceBlock(ceres_value, ceres_value, &expected);
+    const Eigen::MatrixXd got = direct.TangentCovariance(direct_value);
+    ASSERT_EQ(got.rows(), 1);
+    EXPECT_GT(expected, 0);
+    EXPECT_NEAR(got(0, 0), expected, 1e-6 * expected);
+  }
 }
 
 TEST(DirectSolver, PosePriorsOnTheManifoldPullEveryPoseOntoItsPriorAndHoldConstants) {
@@ -126,6 +140,12 @@ TEST(DirectSolver, PhotometricBundleAdjustmentReachesCeresOptimum) {
   // With the measured photometric sigma the pose priors weigh more and the two solvers end 2e-5
   // apart in relative cost (the direct one lower); the poses above are what must agree.
   EXPECT_NEAR(direct.ba.final_cost, ceres_result.ba.final_cost, 1e-4 * ceres_result.ba.final_cost);
+  // D's covariance agrees too (Ceres' estimator against the direct solver's inverse Hessian).
+  ASSERT_TRUE(direct.ba.correction_covariance && ceres_result.ba.correction_covariance);
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_NEAR((*direct.ba.correction_covariance)(k, k), (*ceres_result.ba.correction_covariance)(k, k),
+                0.02 * (*ceres_result.ba.correction_covariance)(k, k)) << k;
+  }
   // Both moved the cameras: the test compares two solves, not two starts.
   EXPECT_GT(TranslationDifference(direct.world_from_cam[5], dataset.camera_frames[5].world_from_cam), 1e-3);
 }

@@ -83,13 +83,51 @@ TEST_F(Evaluation, PsnrFallsMonotonicallyWithPoseNoise) {
       p = p * Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(size * 10 * M_PI / 180, axis)), size * dir);
     }
     const EvaluationResult r = Run(input);
-    // Measured: 28.58 (truth), 28.54, 26.79, 23.48 dB. Below a pixel (1 cm at 320x240) the
-    // metric hardly moves; from 5 cm on it drops by dBs.
+    // Measured (points): 32.47 (truth), 31.63, 26.62, 22.09 dB. Even 1 cm (below a pixel at
+    // 320x240) costs 0.8 dB; with splats it cost 0.04 (28.58 -> 28.54).
     EXPECT_LT(r.psnr, previous_psnr - (size > 0.02 ? 1.0 : 0.0)) << size;
     EXPECT_LT(r.ssim, previous_ssim) << size;
     EXPECT_NEAR(r.pose_errors->translation_raw.median, size, 1e-9);
     previous_psnr = r.psnr, previous_ssim = r.ssim;
   }
+}
+
+// The same pose noise judged by both render modes: splats fill holes with colour from the voxel's
+// neighbourhood and so hide part of the misplacement.
+TEST_F(Evaluation, PointRenderingSeparatesNoisyPosesMoreSharplyThanSplats) {
+  EvaluationInput noisy = Truth();
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0, 1);
+  for (Rigid3d& p : noisy.world_from_cam) {
+    const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    p = p * Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * M_PI / 180, axis)), 0.05 * dir);
+  }
+  double gap[2];
+  for (RenderMode mode : {RenderMode::kPoints, RenderMode::kSplat}) {
+    EvaluationOptions o;
+    o.render.mode = mode;
+    gap[int(mode)] = Evaluate(Truth(), o).psnr - Evaluate(noisy, o).psnr;
+  }
+  // Measured: points 6.76 dB, splat 3.44 dB.
+  EXPECT_GT(gap[int(RenderMode::kSplat)], 0.5);
+  EXPECT_GT(gap[int(RenderMode::kPoints)], 1.2 * gap[int(RenderMode::kSplat)]) << gap[0] << " vs " << gap[1];
+}
+
+TEST_F(Evaluation, RangeLimitsSelectTheColouredPoints) {
+  EvaluationOptions o;
+  const size_t all = Evaluate(Truth(), o).map_points;
+  o.map.max_range = 10;
+  const size_t near = Evaluate(Truth(), o).map_points;
+  o.map.min_range = 10, o.map.max_range = 0;
+  const size_t far = Evaluate(Truth(), o).map_points;
+  EXPECT_GT(near, 0u);
+  EXPECT_GT(far, 0u);
+  // Voxels straddling 10 m hold points of both sides.
+  EXPECT_GE(near + far, all);
+  EXPECT_LT(near + far, all + all / 20);
+  o.map.max_range = 5;  // below min_range
+  EXPECT_NE(o.Check(), "");
 }
 
 TEST_F(Evaluation, RightExposuresCorrectBrightnessWrongOnesCost) {
@@ -131,6 +169,10 @@ TEST_F(Evaluation, DeterministicAndReportHasStableKeys) {
   EXPECT_DOUBLE_EQ(j["summary"]["psnr"].get<double>(), a.psnr);
   EXPECT_EQ(j["images"].size(), 10u);
   EXPECT_TRUE(j.contains("pose_errors"));
+  EXPECT_EQ(j["protocol"]["render"], "points");
+  EXPECT_DOUBLE_EQ(j["protocol"]["voxel_size_m"].get<double>(), 0.05);
+  EXPECT_TRUE(j["protocol"]["max_range_m"].is_null());  // no limit
+  EXPECT_FALSE(j["protocol"].contains("max_splat_px"));
 }
 
 TEST_F(Evaluation, ModelPosesAreMatchedByNameAndBadInputIsNamed) {

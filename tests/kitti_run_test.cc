@@ -1,7 +1,7 @@
 // `lvba run` on the real KITTI raw sample (frames 0-19; bench/ runs all 51): every output is
 // written and the colorize-and-render PSNR/SSIM after the pipeline are higher than with the OXTS
-// poses it started from, and the visual BA raises both over the LiDAR BA's (exposures and poses
-// together; the pose part alone is measured by bench/pose_gain.sh, docs/method.md, Visual BA).
+// poses it started from, and the visual BA raises both over the LiDAR BA's; then the visual BA's
+// gain split into its exposure part and its pose part (bench/pose_gain.sh on all 51 frames).
 
 #include <gtest/gtest.h>
 
@@ -39,6 +39,25 @@ TEST(KittiRun, EndToEndImprovesOnTheOxtsPoses) {
   EXPECT_GT(m["final"]["psnr"].get<double>(), m["after_lidar_ba"]["psnr"].get<double>()) << report["metrics"].dump();
   EXPECT_GT(m["final"]["ssim"].get<double>(), m["after_lidar_ba"]["ssim"].get<double>()) << report["metrics"].dump();
   EXPECT_EQ(ReadModel(dir / "out/sparse/0").Images().size(), 20u);
+
+  // The LiDAR BA's cameras scored with the full run's exposures (and LiDAR poses): against the
+  // LiDAR BA's own score that is the exposure part, against the full run's the pose part.
+  const std::string common = " --dataset " + testing::KittiRawDrive() + " --frames 0:20 --no-keyframes";
+  ASSERT_EQ(testing::RunCommand(std::string(LVBA_BINARY) + " run" + common + " --skip-visual-ba --no-eval --quiet --out " +
+                                dir / "lidar_ba").exit_code, 0);
+  const auto scored = testing::RunCommand(std::string(LVBA_BINARY) + " eval" + common + " --model " + dir / "lidar_ba/sparse/0" +
+                                          " --exposures " + dir / "out/exposures.txt" + " --lidar-poses " +
+                                          dir / "out/poses/lidar_poses.txt" + " --out " + dir / "scored");
+  ASSERT_EQ(scored.exit_code, 0) << scored.output;
+  std::ifstream g(dir / "scored/report.json");
+  const double lidar_cameras = nlohmann::json::parse(g)["summary"]["psnr"].get<double>();
+  const double exposure_part = lidar_cameras - m["after_lidar_ba"]["psnr"].get<double>();
+  const double pose_part = m["final"]["psnr"].get<double>() - lidar_cameras;
+  // Measured: exposure part +0.79 dB, pose part -0.05 dB (all 51 frames: +1.04 / -0.07). The pose
+  // part is issue 16's open goal (>= +0.3 dB); this bound keeps it from getting worse than the
+  // build that first measured it split (-0.24 dB on all frames with splats).
+  EXPECT_GT(exposure_part, 0.4) << lidar_cameras;
+  EXPECT_GT(pose_part, -0.15) << lidar_cameras;
 }
 
 }  // namespace

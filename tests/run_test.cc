@@ -157,17 +157,23 @@ TEST(RunConfig, DefaultConfigIsAValidConfigAndKeysApply) {
   RunOptions o;
   ApplyConfigFile(dir / "all.yaml", &o);
   EXPECT_EQ(ConfigToYaml(o), ConfigToYaml(RunOptions()));
-  std::ofstream(dir / "some.yaml") << "visual:\n  alpha3: 0.7\n  loss: cauchy\nlidar:\n  root_voxel_sizes: [3, 1.5]\n";
+  std::ofstream(dir / "some.yaml") << "visual:\n  alpha3: 0.7\n  loss: cauchy\nlidar:\n  root_voxel_sizes: [3, 1.5]\n"
+                                    << "evaluation:\n  render: splat\n";
   ApplyConfigFile(dir / "some.yaml", &o);
   EXPECT_EQ(o.visual.alpha3, 0.7);
   EXPECT_EQ(o.visual.loss, LossFunctionType::kCauchy);
-  std::ofstream(dir / "bad.yaml") << "visual:\n  loss: tukey\n";
-  try {
-    ApplyConfigFile(dir / "bad.yaml", &o);
-    ADD_FAILURE() << "an unknown loss name was accepted";
-  } catch (const FormatError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("expected huber, cauchy or none, got 'tukey'"), std::string::npos) << e.what();
+  EXPECT_EQ(o.evaluation.render.mode, RenderMode::kSplat);
+  for (const auto& [yaml, message] :
+       {std::pair<std::string, std::string>{"visual:\n  loss: tukey\n", "expected huber, cauchy or none, got 'tukey'"},
+        {"evaluation:\n  render: point\n", "expected points or splat, got 'point'"}}) {
+    std::ofstream(dir / "bad.yaml") << yaml;
+    try {
+      ApplyConfigFile(dir / "bad.yaml", &o);
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
   }
   EXPECT_EQ(o.lidar.ba.root_voxel_sizes, (std::vector<double>{3, 1.5}));
 }

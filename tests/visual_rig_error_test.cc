@@ -66,6 +66,9 @@ TEST(VisualRigError, ExtrinsicErrorAndTimeOffsetAreAbsorbedAndRollDoesNotCreep) 
   // The shared prior correction found most of the extrinsic's rotation error.
   const Rigid3d true_correction = true_lidar_from_cam.Inverse() * d.rig.lidar_from_cam;
   EXPECT_LT(RotationDifferenceDeg(r.ba.prior_correction.rotation, true_correction.rotation), 0.5);
+  // 2 deg is far outside what per-frame noise makes: D is significant and kept (chi-square 1544).
+  EXPECT_GT(r.ba.correction_chi2, 100.0);
+  EXPECT_FALSE(r.ba.correction_held);
 }
 
 }  // namespace

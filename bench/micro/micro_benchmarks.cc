@@ -116,6 +116,7 @@ void BM_PlaneCostAndHessian(benchmark::State& state) {
 }
 BENCHMARK(BM_PlaneCostAndHessian)->Arg(2)->Arg(5)->Arg(10)->Arg(20);
 
+// range(0): map points; range(1): 0 points, 1 splat.
 void BM_RenderRadianceMap(benchmark::State& state) {
   const size_t points = static_cast<size_t>(state.range(0));
   std::mt19937 rng(3);
@@ -127,13 +128,14 @@ void BM_RenderRadianceMap(benchmark::State& state) {
   }
   const Camera camera = TestCamera(1242, 375);
   RenderOptions o;
+  o.mode = state.range(1) == 0 ? RenderMode::kPoints : RenderMode::kSplat;
   for (auto _ : state) {
     const RenderedImage r = RenderRadianceMap(map, camera, Rigid3d(), 1.0, o);
     benchmark::DoNotOptimize(r.valid.data());
   }
   state.SetItemsProcessed(state.iterations() * points);
 }
-BENCHMARK(BM_RenderRadianceMap)->Arg(100000)->Arg(600000);
+BENCHMARK(BM_RenderRadianceMap)->ArgsProduct({{100000, 600000}, {0, 1}});
 
 }  // namespace
 }  // namespace lvba

@@ -157,8 +157,20 @@ void AddEval(CLI::App* app) {
   AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->add_option("--dump", opt->dump, "folder for comparison PNGs, psnr_per_frame.svg and map_rgb.ply");
   cmd->add_option("--voxel-size", opt->eval.map.voxel_size, "radiance map voxel size (m)")->capture_default_str();
-  cmd->add_option("--max-splat", opt->eval.render.max_splat_half_size, "largest splat half-size (pixels)")
+  cmd->add_option("--max-splat", opt->eval.render.max_splat_half_size, "largest splat half-size (pixels), --render splat")
       ->capture_default_str();
+  cmd->add_option_function<std::string>(
+         "--render",
+         [opt](const std::string& name) {
+           if (!RenderModeFromName(name, &opt->eval.render.mode)) {
+             throw CLI::ValidationError("--render", "expected points or splat, got '" + name + "'");
+           }
+         },
+         "points: one pixel per map point (default); splat: voxel-sized squares")
+      ->default_str("points");
+  cmd->add_option("--min-range", opt->eval.map.min_range, "LiDAR points nearer the scanner are not coloured (m)")
+      ->capture_default_str();
+  cmd->add_option("--max-range", opt->eval.map.max_range, "nor farther ones (m; 0: no limit)")->capture_default_str();
   cmd->callback([opt] {
     const Dataset dataset = LoadFromArgs(&opt->data);
     AtomicDirectory out(opt->out, {"eval", opt->overwrite,

@@ -32,6 +32,16 @@ nlohmann::json SummaryObject(const EvaluationResult& r) {
           {"n_images", r.images.size()}};
 }
 
+nlohmann::json ProtocolObject(const EvaluationResult& r) {
+  nlohmann::json j = {{"render", RenderModeName(r.render_options.mode)},
+                      {"voxel_size_m", r.map_options.voxel_size},
+                      {"min_depth_m", r.map_options.min_depth},
+                      {"min_range_m", r.map_options.min_range},
+                      {"max_range_m", r.map_options.max_range > 0 ? nlohmann::json(r.map_options.max_range) : nullptr}};
+  if (r.render_options.mode == RenderMode::kSplat) j["max_splat_px"] = r.render_options.max_splat_half_size;
+  return j;
+}
+
 }  // namespace
 
 std::string EvaluationOptions::Check() const {
@@ -113,6 +123,8 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
   if (!problem.empty()) throw OptionError(problem);
   const Dataset& d = *input.dataset;
   EvaluationResult result;
+  result.map_options = options.map;
+  result.render_options = options.render;
   auto start = std::chrono::steady_clock::now();
   result.map = std::make_shared<const RadianceMap>(
       BuildRadianceMap(d, input.world_from_lidar, input.world_from_cam, input.exposures, input.evaluated, options.map));
@@ -174,11 +186,12 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
   return result;
 }
 
-std::string EvaluationSummaryJson(const EvaluationResult& result) { return SummaryObject(result).dump(); }
+std::string EvaluationProtocolJson(const EvaluationResult& result) { return ProtocolObject(result).dump(); }
 
 std::string EvaluationReportJson(const EvaluationResult& r) {
   nlohmann::json j;
   j["summary"] = SummaryObject(r);
+  j["protocol"] = ProtocolObject(r);
   nlohmann::json images = nlohmann::json::array();
   for (const ImageEvaluation& e : r.images) {
     images.push_back({{"name", e.name}, {"psnr", Number(e.psnr)}, {"ssim", Number(e.ssim)}, {"coverage", Number(e.coverage)}});

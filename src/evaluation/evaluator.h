@@ -61,6 +61,9 @@ struct EvaluationResult {
   std::optional<PoseErrors> pose_errors;
   std::optional<ErrorStats> exposure_errors;
   double colourise_seconds = 0, render_seconds = 0;
+  // The protocol the figures were measured with (report.json's "protocol").
+  RadianceMapOptions map_options;
+  RenderOptions render_options;
   // The colourised map that was rendered: a run writes it as map_rgb.ply instead of colourising
   // the same poses again.
   std::shared_ptr<const RadianceMap> map;
@@ -68,12 +71,13 @@ struct EvaluationResult {
 
 EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions& options);
 
-// report.json: {"summary": {psnr, ssim, coverage, n_images}, "images": [...], "map": {...},
+// report.json: {"summary": {psnr, ssim, coverage, n_images}, "protocol": {render, voxel_size_m,
+// min_depth_m, min_range_m, max_range_m (null: no limit), max_splat_px (splat only)}, "images": [...], "map": {...},
 // "pose_errors": {...}, "exposure_errors": {...}, "timings": {...}}. Non-finite numbers are null.
 void WriteEvaluationReport(const std::string& path, const EvaluationResult& result);
 // The same object as JSON text (run reports embed it).
 std::string EvaluationReportJson(const EvaluationResult& result);
-// The "summary" object alone, as JSON text (run reports embed it).
-std::string EvaluationSummaryJson(const EvaluationResult& result);
+// The "protocol" object alone, as JSON text (run reports state it beside their metrics).
+std::string EvaluationProtocolJson(const EvaluationResult& result);
 
 }  // namespace lvba

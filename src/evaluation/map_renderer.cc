@@ -6,6 +6,19 @@
 
 namespace lvba {
 
+bool RenderModeFromName(const std::string& name, RenderMode* mode) {
+  if (name == "points") {
+    *mode = RenderMode::kPoints;
+  } else if (name == "splat") {
+    *mode = RenderMode::kSplat;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+const char* RenderModeName(RenderMode mode) { return mode == RenderMode::kPoints ? "points" : "splat"; }
+
 std::string RenderOptions::Check() const {
   if (!(voxel_size > 0)) return "voxel_size must be positive";
   if (!(max_splat_half_size >= 0.5)) return "max_splat_half_size must be >= 0.5 pixels";
@@ -34,12 +47,19 @@ RenderedImage RenderRadianceMap(const RadianceMap& map, const Camera& camera, co
     const Eigen::Vector3d pc = rotation * map.xyz[i].cast<double>() + cam_from_world.translation;
     if (pc.z() < options.min_depth) continue;
     const Eigen::Vector2d px = camera.ImgFromCam(pc);
+    const float depth = static_cast<float>(pc.z());
+    if (options.mode == RenderMode::kPoints) {
+      // Pixel (i, j) spans [i, i + 1) x [j, j + 1): its centre is at +0.5, as in COLMAP.
+      if (!(px.x() >= 0 && px.y() >= 0 && px.x() < w && px.y() < h)) continue;
+      const size_t k = size_t(px.y()) * w + size_t(px.x());
+      if (depth < out.depth[k]) out.depth[k] = depth, winner[k] = static_cast<int>(i);
+      continue;
+    }
     const double half = std::clamp(0.5 * focal * options.voxel_size / pc.z(), 0.5, options.max_splat_half_size);
     const int x0 = std::max(0, static_cast<int>(std::floor(px.x() - half)));
     const int x1 = std::min(w - 1, static_cast<int>(std::ceil(px.x() + half)) - 1);
     const int y0 = std::max(0, static_cast<int>(std::floor(px.y() - half)));
     const int y1 = std::min(h - 1, static_cast<int>(std::ceil(px.y() + half)) - 1);
-    const float depth = static_cast<float>(pc.z());
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
         const size_t k = size_t(y) * w + x;

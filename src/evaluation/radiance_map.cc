@@ -27,6 +27,8 @@ struct ColouredPoint {
 std::string RadianceMapOptions::Check() const {
   if (!(voxel_size > 0)) return "voxel_size must be positive";
   if (!(min_depth >= 0)) return "min_depth must be >= 0";
+  if (!(min_range >= 0)) return "min_range must be >= 0";
+  if (!(max_range == 0 || max_range > min_range)) return "max_range must be 0 (no limit) or above min_range";
   return "";
 }
 
@@ -50,7 +52,11 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
     const Rigid3d cam_from_lidar = world_from_cam[c].Inverse() * world_from_lidar[s];
     const Scan scan = ReadFrameScan(frame).points;
     std::vector<ColouredPoint>& out = per_scan[s];
+    const double min_range2 = options.min_range * options.min_range;
+    const double max_range2 = options.max_range > 0 ? options.max_range * options.max_range : HUGE_VAL;
     for (const LidarPoint& p : scan) {
+      const double range2 = p.Position().squaredNorm();
+      if (range2 < min_range2 || range2 > max_range2) continue;
       const Eigen::Vector3d pc = cam_from_lidar * p.Position();
       if (pc.z() < options.min_depth) continue;
       const Eigen::Vector2d px = camera.ImgFromCam(pc);

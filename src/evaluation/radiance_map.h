@@ -22,6 +22,11 @@ struct RadianceMapOptions {
   double voxel_size = 0.05;  // metres
   // Points nearer than this to their camera are skipped (the rig itself, lens flare).
   double min_depth = 0.5;
+  // LiDAR range (distance from the scanner) a point must have to be coloured, metres; max_range 0
+  // means no limit. Near returns are the vehicle and its mounts; far ones are few per scan and
+  // their colour comes from a handful of pixels.
+  double min_range = 0;
+  double max_range = 0;
   std::string Check() const;
 };
 

@@ -90,15 +90,26 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
     result.flagged_frames = visual->ba.flagged_frames;
     result.extrinsic_correction = visual->ba.prior_correction;
     result.refined_lidar_from_cam = d.rig.lidar_from_cam * visual->ba.prior_correction.Inverse();
-    char line[160];
-    std::snprintf(line, sizeof(line), "visual ba: extrinsic correction %.3f deg, %.4f m",
+    result.extrinsic_correction_covariance = visual->ba.correction_covariance;
+    result.extrinsic_correction_chi2 = visual->ba.correction_chi2;
+    result.extrinsic_correction_held = visual->ba.correction_held;
+    result.extrinsic_correction_estimated = visual->ba.estimated_correction;
+    char line[200];
+    std::snprintf(line, sizeof(line), "visual ba: extrinsic correction %.3f deg, %.4f m (chi-square %.1f, 3 dof%s)",
                   RotationDifferenceDeg(result.extrinsic_correction.rotation, Eigen::Quaterniond::Identity()),
-                  result.extrinsic_correction.translation.norm());
+                  result.extrinsic_correction.translation.norm(), result.extrinsic_correction_chi2,
+                  result.extrinsic_correction_held ? ": not significant, held at identity" : "");
     log.Info(line);
     if (options.evaluate) {
       StageClock clock("evaluate final poses", &result.timings, &log);
       result.final = EvaluatePoses(d, result.world_from_lidar, result.world_from_cam, result.exposures,
                                    with_panels("final"), "final", &log);
+      if (options.visual.estimate_extrinsic_correction && !result.extrinsic_correction_held) {
+        std::vector<Rigid3d> without = result.world_from_cam;
+        for (Rigid3d& pose : without) pose = pose * result.extrinsic_correction;
+        result.final_without_correction = EvaluatePoses(d, result.world_from_lidar, without, result.exposures,
+                                                        options.evaluation, "final without D", &log);
+      }
     }
   } else if (result.after_lidar_ba) {
     result.final = result.after_lidar_ba;

@@ -34,6 +34,14 @@ struct RunResult {
   std::vector<int> lidar_fixed_scans;
   // The visual BA's shared prior correction D (cam_from_cam'); lidar_from_cam' = lidar_from_cam * D^-1.
   Rigid3d extrinsic_correction, refined_lidar_from_cam;
+  // D's covariance (tangent: rotation rad, translation m) and its rotation's chi-square from
+  // identity (3 dof), when D was estimated; and the final evaluation with D taken out of every
+  // camera (world_from_cam * D), to show what D is worth to the map.
+  std::optional<Eigen::Matrix<double, 6, 6>> extrinsic_correction_covariance;
+  double extrinsic_correction_chi2 = 0;
+  bool extrinsic_correction_held = false;  // below visual.extrinsic_min_chi2: D taken back out
+  Rigid3d extrinsic_correction_estimated;  // D as solved, before any hold
+  std::optional<EvaluationResult> final_without_correction;
   std::vector<StageTiming> timings;
   double peak_rss_mib = 0;
   std::vector<std::string> warnings;

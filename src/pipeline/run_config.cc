@@ -71,6 +71,8 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
       {"visual.extrinsic_prior_deg", "prior sigma of that correction (deg): the extrinsic's uncertainty", &v.extrinsic_prior_deg},
       {"visual.extrinsic_prior_m", "prior sigma of that correction (m): held unless raised (docs/method.md, Visual BA)",
        &v.extrinsic_prior_m},
+      {"visual.extrinsic_min_chi2", "D is kept only above this chi-square from identity (3 dof; 0: always)",
+       &v.extrinsic_min_chi2},
       {"visual.common_offset_prior_m", "per-frame deviations from the priors kept zero-mean to this sigma (m)",
        &v.common_offset_prior_m},
       {"visual.common_offset_window", "over each run of this many consecutive frames (0: all)", &v.common_offset_window},
@@ -82,7 +84,10 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
       {"evaluation.enabled", "evaluate before and after each stage", &o->evaluate},
       {"evaluation.voxel_size", "radiance map voxel size (m)", &e.map.voxel_size},
       {"evaluation.min_depth", "points nearer their camera are skipped (m)", &e.map.min_depth},
-      {"evaluation.max_splat", "largest splat half-size (pixels)", &e.render.max_splat_half_size},
+      {"evaluation.render", "points (one pixel per map point) or splat (voxel-sized squares)", &e.render.mode},
+      {"evaluation.min_range", "LiDAR points nearer the scanner are not coloured (m)", &e.map.min_range},
+      {"evaluation.max_range", "nor farther ones (m; 0: no limit)", &e.map.max_range},
+      {"evaluation.max_splat", "largest splat half-size (pixels), render: splat", &e.render.max_splat_half_size},
       {"output.write_pcd", "also write map_rgb.pcd", &o->write_pcd},
   };
 }
@@ -115,6 +120,10 @@ struct Setter {
     const std::string name = Scalar<std::string>(path, key, node, "huber, cauchy or none");
     if (!LossFunctionTypeFromName(name, v)) Fail(path, node, key + ": expected huber, cauchy or none, got '" + name + "'");
   }
+  void operator()(RenderMode* v) const {
+    const std::string name = Scalar<std::string>(path, key, node, "points or splat");
+    if (!RenderModeFromName(name, v)) Fail(path, node, key + ": expected points or splat, got '" + name + "'");
+  }
   void operator()(std::vector<double>* v) const {
     if (!node.IsSequence()) Fail(path, node, key + ": expected a list of numbers like [2.0, 1.0]");
     v->clear();
@@ -145,6 +154,7 @@ struct Printer {
   void operator()(bool* v) const { s << (*v ? "true" : "false"); }
   void operator()(std::string* v) const { s << *v; }
   void operator()(LossFunctionType* v) const { s << LossFunctionTypeName(*v); }
+  void operator()(RenderMode* v) const { s << RenderModeName(*v); }
   void operator()(std::vector<double>* v) const {
     s << "[";
     for (size_t i = 0; i < v->size(); ++i) s << (i ? ", " : "") << std::setprecision(10) << (*v)[i];

@@ -2,6 +2,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
+#include <Eigen/Geometry>
+
 #include "pipeline/run_config.h"
 
 namespace lvba {
@@ -37,6 +41,9 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
     }
   }
   j["metrics"] = metrics;
+  // All three evaluations share one protocol; without any there is none to state.
+  const std::optional<EvaluationResult>& any = r.final ? r.final : r.after_lidar_ba ? r.after_lidar_ba : r.initial;
+  j["evaluation_protocol"] = any ? nlohmann::json::parse(EvaluationProtocolJson(*any)) : nlohmann::json(nullptr);
   j["evaluations"] = details;
   j["counts"] = {{"images", r.counts.images},
                  {"points3D", r.counts.points3D},
@@ -66,6 +73,21 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
       {"rotation_deg", RotationDifferenceDeg(r.extrinsic_correction.rotation, Eigen::Quaterniond::Identity())},
       {"translation_m", r.extrinsic_correction.translation.norm()},
       {"refined_lidar_from_cam_row_major", refined_rows}};
+  if (r.extrinsic_correction_covariance) {
+    // One sigma per camera axis (x right, y down, z forward) of D's rotation.
+    nlohmann::json sigma = nlohmann::json::array();
+    for (int k = 0; k < 3; ++k) sigma.push_back(std::sqrt((*r.extrinsic_correction_covariance)(k, k)) * 180 / M_PI);
+    // As estimated, also when it was then held at identity.
+    const Eigen::AngleAxisd d(r.extrinsic_correction_estimated.rotation);
+    const Eigen::Vector3d phi = d.angle() * d.axis() * 180 / M_PI;
+    j["extrinsic_correction"]["estimated_rotation_vector_deg"] = {phi.x(), phi.y(), phi.z()};
+    j["extrinsic_correction"]["rotation_sigma_deg"] = sigma;
+    j["extrinsic_correction"]["chi2"] = r.extrinsic_correction_chi2;
+    j["extrinsic_correction"]["held"] = r.extrinsic_correction_held;
+  }
+  if (r.final_without_correction) {
+    j["extrinsic_correction"]["final_without_correction"] = Evaluation(r.final_without_correction)["summary"];
+  }
   nlohmann::json exposures = nlohmann::json::array();
   for (double e : r.exposures) exposures.push_back(e);
   j["exposures"] = exposures;

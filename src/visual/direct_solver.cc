@@ -408,4 +408,24 @@ DirectSolverSummary DirectProblem::Solve(const DirectSolverOptions& options) {
   return summary;
 }
 
+Eigen::MatrixXd DirectProblem::TangentCovariance(const double* values) {
+  Impl& s = *impl_;
+  auto it = s.index.find(values);
+  if (it == s.index.end() || s.size == 0) return {};
+  const Parameter& p = s.parameters[it->second];
+  if (p.offset < 0 || !s.Linearize()) return {};
+  Eigen::SparseMatrix<double> h(s.size, s.size);
+  h.setFromTriplets(s.triplets.begin(), s.triplets.end());
+  ReducedSystemSolver solver;
+  solver.Analyse(h);
+  if (!solver.Factorize(h)) return {};
+  Eigen::MatrixXd covariance(p.tangent(), p.tangent());
+  for (int k = 0; k < p.tangent(); ++k) {
+    const Eigen::VectorXd column = solver.Solve(Eigen::VectorXd::Unit(s.size, p.offset + k));
+    if (!column.allFinite()) return {};
+    covariance.col(k) = column.segment(p.offset, p.tangent());
+  }
+  return covariance;
+}
+
 }  // namespace lvba

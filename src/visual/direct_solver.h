@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
 
@@ -61,6 +63,12 @@ class DirectProblem {
   double ResidualBlockCost(size_t id) const;
 
   DirectSolverSummary Solve(const DirectSolverOptions& options);
+
+  // The marginal covariance of one free block in its tangent space (6 x 6 for a pose, 1 x 1 for a
+  // scalar) at the current values: that block of the inverse Gauss-Newton Hessian, with the
+  // robust weights of the last linearisation. Residuals must be whitened for this to be a
+  // covariance. Call after Solve(); empty when the block is constant or the Hessian is singular.
+  Eigen::MatrixXd TangentCovariance(const double* values);
 
  private:
   struct Impl;

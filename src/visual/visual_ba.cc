@@ -102,6 +102,16 @@ class CeresBackend {
     s.iterations = static_cast<int>(summary.iterations.size()), s.successful_steps = summary.num_successful_steps;
     return s;
   }
+  Eigen::MatrixXd TangentCovariance(double* x) {
+    ceres::Covariance::Options o;
+    o.algorithm_type = ceres::SPARSE_QR;
+    o.num_threads = omp_get_max_threads();
+    ceres::Covariance covariance(o);
+    if (!covariance.Compute(std::vector<std::pair<const double*, const double*>>{{x, x}}, &problem_)) return {};
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> c;
+    if (!covariance.GetCovarianceBlockInTangentSpace(x, x, c.data())) return {};
+    return c;
+  }
 
  private:
   static ceres::Problem::Options Options() {
@@ -131,6 +141,7 @@ class DirectBackend {
     d.function_tolerance = o.function_tolerance;
     return problem_.Solve(d);
   }
+  Eigen::MatrixXd TangentCovariance(double* x) { return problem_.TangentCovariance(x); }
 
  private:
   DirectProblem problem_;
@@ -244,6 +255,10 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
     report.iterations += summary.successful_steps;
   }
   report.final_cost = summary.final_cost;
+  if (config_.correction_covariance && options_.estimate_extrinsic_correction && problem.Has(correction.data())) {
+    const Eigen::MatrixXd covariance = problem.TangentCovariance(correction.data());
+    if (covariance.rows() == 6) report.correction_covariance = covariance;
+  }
   *prior_correction = BlockToPose(correction.data());
   for (image_t id : config_.images) {
     Image& image = rec->GetImage(id);
@@ -308,6 +323,9 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
     if (!options.estimate_exposure || i == 0) config.constant_exposures.insert(static_cast<image_t>(i));
   }
   const PhotometricBundleAdjuster adjuster(options, config);
+  VisualBAConfig last_config = config;
+  last_config.correction_covariance = true;
+  const PhotometricBundleAdjuster last_adjuster(options, last_config);
   const int top = std::min(options.pyramid_levels, frames.pyramids.empty() ? 1 : frames.pyramids[0].NumLevels()) - 1;
   Progress progress("visual ba: level x outer iteration", size_t(top + 1) * options.outer_iterations);
   bool first = true;
@@ -315,10 +333,13 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
     for (int outer = 0; outer < options.outer_iterations; ++outer) {
       const std::vector<ScenePoint> points = GenerateScenePoints(frames, result.cam_from_world, level, options);
       Reconstruction rec = ScenePointsToReconstruction(points, *frames.camera, result.cam_from_world, result.exposures, names);
-      const AdjusterReport report = adjuster.Solve(frames, level, priors, &rec, &result.prior_correction);
+      const bool last = level == 0 && outer + 1 == options.outer_iterations;
+      const AdjusterReport report =
+          (last ? last_adjuster : adjuster).Solve(frames, level, priors, &rec, &result.prior_correction);
       if (first) result.initial_cost = report.initial_cost, first = false;
       result.final_cost = report.final_cost;
       result.noise = report.noise;
+      result.correction_covariance = report.correction_covariance;
       result.iterations += report.iterations;
       result.local_points = points.size();
       result.global_points = std::count_if(points.begin(), points.end(), [](const ScenePoint& p) { return p.global; });
@@ -329,6 +350,19 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
       }
       result.scene = std::move(rec);
       progress.Tick();
+    }
+  }
+  if (result.correction_covariance) {
+    const Eigen::Matrix3d rotation_covariance = result.correction_covariance->topLeftCorner<3, 3>();
+    const Eigen::AngleAxisd d(result.prior_correction.rotation);
+    const Eigen::Vector3d phi = d.angle() * d.axis();
+    result.correction_chi2 = phi.dot(rotation_covariance.ldlt().solve(phi));
+    result.estimated_correction = result.prior_correction;
+    if (result.correction_chi2 < options.extrinsic_min_chi2) {
+      const Rigid3d undo = result.prior_correction.Inverse();
+      for (Rigid3d& pose : result.cam_from_world) pose = undo * pose;
+      result.prior_correction = Rigid3d();
+      result.correction_held = true;
     }
   }
   // Guards: implausible motion or too few residuals keep the input pose.

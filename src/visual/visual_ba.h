@@ -15,9 +15,12 @@
 //                             scene points, visibility and reference colours are regenerated with
 //                             the current poses.
 
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "scene/reconstruction.h"
 #include "visual/photometric_noise.h"
@@ -30,6 +33,8 @@ struct VisualBAConfig {
   std::set<image_t> images;
   std::set<image_t> constant_poses;
   std::set<image_t> constant_exposures;
+  // Also compute D's covariance after the solve (one more factorisation: the last solve only).
+  bool correction_covariance = false;
 };
 
 struct AdjusterReport {
@@ -38,6 +43,9 @@ struct AdjusterReport {
   int iterations = 0;
   size_t residual_blocks = 0, outlier_blocks = 0;
   std::vector<size_t> blocks_per_image;  // indexed like the reconstruction's images, in id order
+  // Of D's tangent (rotation rad, translation m; pose_manifold.h) at the solution, when D was
+  // estimated and the config asked for it: the data's evidence for the common correction.
+  std::optional<Eigen::Matrix<double, 6, 6>> correction_covariance;
 };
 
 class PhotometricBundleAdjuster {
@@ -68,6 +76,14 @@ struct VisualBAResult {
   int iterations = 0;
   double initial_cost = 0, final_cost = 0;
   PhotometricNoise noise;                // of the last solve (full resolution)
+  // D's covariance from the last solve (AdjusterReport), and the squared Mahalanobis distance of
+  // its rotation from identity (chi-square, 3 degrees of freedom): how strongly the data ask for D.
+  std::optional<Eigen::Matrix<double, 6, 6>> correction_covariance;
+  double correction_chi2 = 0;
+  // True when D fell short of extrinsic_min_chi2 and was taken back out (prior_correction is then
+  // identity and the cameras carry no common correction).
+  bool correction_held = false;
+  Rigid3d estimated_correction;  // D as solved, before any hold
   std::vector<uint32_t> flagged_frames;  // kept their input pose (guard)
   // Set when no frame could be refined (no scene points: textureless images or no plane points):
   // every pose is the input pose and the run is degraded.

@@ -70,6 +70,11 @@ struct VisualBAOptions {
   bool estimate_extrinsic_correction = true;
   double extrinsic_prior_deg = 3.0;
   double extrinsic_prior_m = 0.0002;
+  // D is kept only when the data ask for it: its rotation's squared Mahalanobis distance from
+  // identity (3 dof, covariance from the final solve) must reach this, else every camera is
+  // turned back by D^-1 and D reported as held. 11.34 is chi-square's 99 % point: a correction
+  // that small is what noise in the per-frame deviations makes. 0 keeps D always.
+  double extrinsic_min_chi2 = 11.34;
   // The per-frame deviations from the corrected priors D * P_i are kept zero-mean over each run
   // of `common_offset_window` consecutive frames (0: all frames), to this sigma: the cameras as a
   // whole follow D and the LiDAR map, and the per-frame priors only let them move relative to
