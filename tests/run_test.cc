@@ -11,6 +11,7 @@
 
 #include "colmap_io/database.h"
 #include "colmap_io/model_io.h"
+#include "image/image_io.h"
 #include "lidar/scan_io.h"
 #include "pipeline/run_config.h"
 #include "support/run_command.h"
@@ -88,6 +89,39 @@ TEST_F(Run, WritesEveryOutputAndMetricsImprove) {
   EXPECT_LT(errors["final"]["pose_errors"]["rotation_deg"]["aligned"]["median"].get<double>(),
             errors["initial"]["pose_errors"]["rotation_deg"]["aligned"]["median"].get<double>());
   EXPECT_NE(run_->output.find("PSNR (dB)"), std::string::npos) << run_->output;
+}
+
+// points3D carry colour and error (issue 17): the RGB is the exposure-compensated radiance, so it
+// matches each observation's pixel divided by its image's exposure; the error is the patch's RMS
+// photometric difference in 8-bit levels, of the order of the simulator's image noise (2 levels).
+TEST_F(Run, Points3DCarryTheirRadianceAndPhotometricError) {
+  ASSERT_EQ(run_->exit_code, 0) << run_->output;
+  const Reconstruction model = ReadModel(*dir_ / "out/sparse/0");
+  std::map<image_t, ImageRgb8> images;
+  for (const auto& [id, image] : model.Images()) images[id] = ReadImageRgb8(*dir_ / "sim/camera/images/" + image.name);
+  const double eps0 = model.GetImage(1).exposure;
+  std::vector<double> differences, errors;
+  for (const auto& [pid, point] : model.Points3D()) {
+    errors.push_back(point.error);
+    for (const TrackElement& el : point.track) {
+      const Image& image = model.GetImage(el.image_id);
+      Eigen::Vector3f rgb;
+      if (!SampleBilinear(images.at(el.image_id), image.points2D[el.point2D_idx].xy.x(),
+                          image.points2D[el.point2D_idx].xy.y(), &rgb)) {
+        continue;
+      }
+      const Eigen::Vector3f expected = rgb * float(eps0 / image.exposure);
+      for (int c = 0; c < 3; ++c) differences.push_back(std::abs(expected[c] - float(point.color[c])));
+    }
+  }
+  ASSERT_GT(differences.size(), 300u);
+  std::sort(differences.begin(), differences.end());
+  std::sort(errors.begin(), errors.end());
+  // Measured: median 1.07 levels between an observation and the track mean; error median 1.32.
+  EXPECT_LT(differences[differences.size() / 2], 4.0);
+  EXPECT_GT(errors.front(), 0.0);
+  EXPECT_GT(errors[errors.size() / 2], 0.3);
+  EXPECT_LT(errors[errors.size() / 2], 10.0);
 }
 
 TEST_F(Run, ModelOpensInOurReaderAndInColmapWithTheReportedCounts) {

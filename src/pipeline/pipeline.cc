@@ -131,6 +131,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
     // the one to write.
     if (result.final) products.radiance_map = result.final->map;
     products.write_pcd = options.write_pcd;
+    products.colour_points3D = options.colour_points3D;
     result.counts = WriteRunOutputs(products, out.path(), out_dir);
   }
   result.peak_rss_mib = PeakResidentMiB();

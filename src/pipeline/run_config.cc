@@ -89,6 +89,8 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
       {"evaluation.max_range", "nor farther ones (m; 0: no limit)", &e.map.max_range},
       {"evaluation.max_splat", "largest splat half-size (pixels), render: splat", &e.render.max_splat_half_size},
       {"output.write_pcd", "also write map_rgb.pcd", &o->write_pcd},
+      {"output.colour_points3D", "points3D RGB: exposure-compensated mean over the track, in frame 0's exposure",
+       &o->colour_points3D},
   };
 }
 

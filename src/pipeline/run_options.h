@@ -17,6 +17,7 @@ struct RunOptions {
   bool skip_visual_ba = false;  // LiDAR BA and eq. (1) only
   bool evaluate = true;         // colorize-and-render PSNR/SSIM before and after each stage
   bool write_pcd = false;       // also map_rgb.pcd beside map_rgb.ply
+  bool colour_points3D = true;  // points3D RGB from the images (run_outputs.h)
   std::string Check() const;
 };
 

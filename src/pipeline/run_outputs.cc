@@ -11,12 +11,50 @@
 #include "evaluation/eval_dump.h"
 #include "geometry/timed_pose.h"
 #include "geometry/voxel_key.h"
+#include "image/image_io.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 
 namespace lvba {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+uint8_t Channel(float v) { return static_cast<uint8_t>(std::clamp(std::lround(v), 0l, 255l)); }
+
+// RGB of every point3D: the mean over its observations of I / eps (bilinear at the observation),
+// times frame 0's exposure. Per image in parallel, summed in image order (deterministic).
+void ColourPoints3D(const Dataset& d, const std::vector<double>& exposures, Reconstruction* model) {
+  const size_t n = d.camera_frames.size();
+  std::vector<std::vector<std::pair<point3D_t, Eigen::Vector3f>>> seen(n);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long i = 0; i < static_cast<long>(n); ++i) {
+    const Image& image = model->GetImage(static_cast<image_t>(i + 1));
+    if (image.points2D.empty()) continue;
+    const ImageRgb8 rgb = ReadImageRgb8(d.camera_frames[i].image_path);
+    for (const Point2D& point : image.points2D) {
+      Eigen::Vector3f c;
+      if (point.HasPoint3D() && SampleBilinear(rgb, point.xy.x(), point.xy.y(), &c)) {
+        seen[i].emplace_back(point.point3D_id, c / static_cast<float>(exposures[i]));
+      }
+    }
+  }
+  std::map<point3D_t, std::pair<Eigen::Vector3f, int>> sums;
+  for (const auto& image : seen) {
+    for (const auto& [pid, c] : image) {
+      auto& [sum, count] = sums.try_emplace(pid, Eigen::Vector3f::Zero(), 0).first->second;
+      sum += c, ++count;
+    }
+  }
+  const float scale = n > 0 ? static_cast<float>(exposures[0]) : 1.0f;
+  for (const auto& [pid, sum_count] : sums) {
+    const Eigen::Vector3f c = scale * sum_count.first / float(sum_count.second);
+    model->GetPoint3D(pid).color = {Channel(c[0]), Channel(c[1]), Channel(c[2])};
+  }
+}
+
+}  // namespace
 
 Reconstruction BuildExportModel(const RunProducts& p) {
   const Dataset& d = *p.dataset;
@@ -46,6 +84,7 @@ Reconstruction BuildExportModel(const RunProducts& p) {
       for (TrackElement& el : exported.track) el.image_id += 1;
       model.AddPoint3D(exported);
     }
+    if (p.colour_points3D) ColourPoints3D(d, p.exposures, &model);
   }
   return model;
 }
@@ -118,8 +157,6 @@ std::vector<Eigen::Vector3f> MapNormals(const RadianceMap& map, const std::vecto
   }
   return normals;
 }
-
-uint8_t Channel(float v) { return static_cast<uint8_t>(std::clamp(std::lround(v), 0l, 255l)); }
 
 // ASCII PCD with PCL's packed rgb float, readable by pcl_viewer and CloudCompare.
 void WriteMapPcd(const std::string& path, const RadianceMap& map, const std::vector<Eigen::Vector3f>& normals) {

@@ -2,7 +2,10 @@
 // What `lvba run` leaves in its output folder, besides report.json (run_report.h):
 //   sparse/0/{cameras,images,points3D}.{bin,txt} + points3D_normals.txt + exposures.txt
 //       refined cam_from_world per image, scene points as points3D with tracks (reference first);
-//       image id = camera frame index + 1, the same ids as database.db.
+//       image id = camera frame index + 1, the same ids as database.db. A point's RGB is its
+//       exposure-compensated radiance (I / eps bilinear at each observation, averaged over the
+//       track) in frame 0's exposure, 8-bit; its error is the RMS photometric difference of its
+//       patch over its targets in 8-bit levels (visual_ba.cc), not a reprojection error.
 //   database.db   cameras; images with the *input* poses as priors; keypoints at the scene points'
 //                 projections (row = point2D index); matches and calibrated two_view_geometries
 //                 between each scene point's reference frame and its targets. No descriptors:
@@ -37,13 +40,15 @@ struct RunProducts {
   // colourised it; null: colourised here.
   std::shared_ptr<const RadianceMap> radiance_map;
   bool write_pcd = false;
+  bool colour_points3D = true;
 };
 
 struct ExportCounts {
   size_t images = 0, points3D = 0, observations = 0, matched_pairs = 0, map_points = 0;
 };
 
-// The model as exported: one camera (id 1), image i + 1 per camera frame.
+// The model as exported: one camera (id 1), image i + 1 per camera frame; points3D coloured from
+// the images when products.colour_points3D (each image read once).
 Reconstruction BuildExportModel(const RunProducts& products);
 
 // poses/lidar_poses.txt and poses/camera_poses.txt (TUM, the input timestamps; camera times on the

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <omp.h>
@@ -44,9 +45,10 @@ void AddCommonOffsetPriors(const VisualBAOptions& options, const std::vector<Rig
 }
 
 // Outlier rejection, a step of its own between two solves: removes the photometric blocks whose
-// cost is above factor^2 times the median block cost; returns how many it removed.
+// cost is above factor^2 times the median block cost (their `cost` becomes null); returns how
+// many it removed.
 template <typename Backend, typename Block>
-size_t RemoveOutlierBlocks(double factor, const std::vector<Block>& blocks, Backend* problem,
+size_t RemoveOutlierBlocks(double factor, std::vector<Block>& blocks, Backend* problem,
                            std::vector<size_t>* blocks_per_image) {
   if (blocks.empty()) return 0;
   std::vector<double> costs(blocks.size());
@@ -58,6 +60,7 @@ size_t RemoveOutlierBlocks(double factor, const std::vector<Block>& blocks, Back
   for (size_t b = 0; b < blocks.size(); ++b) {
     if (costs[b] > limit) {
       problem->Remove(blocks[b].id);
+      blocks[b].cost = nullptr;  // Ceres deletes a removed block's cost
       --(*blocks_per_image)[blocks[b].ref], --(*blocks_per_image)[blocks[b].target];
       ++removed;
     }
@@ -174,6 +177,7 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
   }
   struct Pair {
     const ReferencePatch* patch;
+    point3D_t point;
     image_t ref, target;
   };
   std::vector<Pair> pairs;
@@ -182,7 +186,7 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
     const image_t ref = point.track[0].image_id;
     for (size_t k = 1; k < point.track.size(); ++k) {
       const image_t target = point.track[k].image_id;
-      if (config_.images.count(ref) && config_.images.count(target)) pairs.push_back({patch.get(), ref, target});
+      if (config_.images.count(ref) && config_.images.count(target)) pairs.push_back({patch.get(), pid, ref, target});
     }
   }
   auto make_cost = [&](const Pair& p, double sigma) {
@@ -206,6 +210,7 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
   struct Block {
     typename Backend::Id id;
     image_t ref, target;
+    const PhotometricCost* cost;  // owned by the problem
   };
   std::vector<Block> blocks;
   for (const Pair& p : pairs) {
@@ -213,7 +218,7 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
     auto* cost = make_cost(p, report.noise.sigma);
     const auto id = problem.Add(cost, options_.CreateLossFunction(cost->num_residuals(), spread_in_sigmas),
                                 {poses[p.ref].data(), poses[p.target].data(), &exposures[p.ref], &exposures[p.target]});
-    blocks.push_back({id, p.ref, p.target});
+    blocks.push_back({id, p.ref, p.target, cost});
   }
   report.residual_blocks = blocks.size();
   report.blocks_per_image.assign(n, 0);
@@ -258,6 +263,30 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
   if (config_.correction_covariance && options_.estimate_extrinsic_correction && problem.Has(correction.data())) {
     const Eigen::MatrixXd covariance = problem.TangentCovariance(correction.data());
     if (covariance.rows() == 6) report.correction_covariance = covariance;
+  }
+  // Each point's error: the RMS over its patch's pixels, channels and (kept) targets of the radiance
+  // difference I_t / eps_t - C / eps_r at the solution, in 8-bit levels (where COLMAP puts the mean
+  // reprojection error in pixels). The cost's residual is that difference times w / sigma.
+  std::vector<double> squares(blocks.size(), 0.0);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (long b = 0; b < static_cast<long>(blocks.size()); ++b) {
+    if (blocks[b].cost == nullptr) continue;
+    const Pair& p = pairs[b];
+    const double* parameters[] = {poses[p.ref].data(), poses[p.target].data(), &exposures[p.ref], &exposures[p.target]};
+    std::vector<double> residuals(blocks[b].cost->num_residuals());
+    if (!blocks[b].cost->Evaluate(parameters, residuals.data(), nullptr)) continue;
+    const double w = 1.0 / std::sqrt(1.0 / (exposures[p.ref] * exposures[p.ref]) +
+                                      1.0 / (exposures[p.target] * exposures[p.target]));
+    for (double r : residuals) squares[b] += (r / w) * (r / w);
+  }
+  std::map<point3D_t, std::pair<double, size_t>> point_squares;
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    if (blocks[b].cost == nullptr) continue;
+    auto& [sum, count] = point_squares[pairs[b].point];
+    sum += squares[b], count += blocks[b].cost->num_residuals();
+  }
+  for (const auto& [pid, sum_count] : point_squares) {
+    rec->GetPoint3D(pid).error = report.noise.sigma * std::sqrt(sum_count.first / double(sum_count.second));
   }
   *prior_correction = BlockToPose(correction.data());
   for (image_t id : config_.images) {
