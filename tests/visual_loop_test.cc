@@ -44,9 +44,9 @@ TEST(VisualLoop, GlobalScenePointsAlignTheRevisitBetter) {
     return sum / 8;
   };
   // The criterion: the frames revisiting the start end better aligned with global points
-  // (pose error and PSNR). Measured: revisit frames 2.29 vs 2.40 cm and 23.14 vs 23.02 dB; over
-  // the whole loop both reach about 1.1-1.2 cm aligned from 4.24 cm, global points no better
-  // there (1.17 vs 1.11 cm). Deterministic for a thread count; CI has the same two cores.
+  // (pose error and PSNR). Measured: revisit frames 2.29 vs 2.40 cm and 27.36 vs 26.81 dB (point
+  // rendering; splats 23.14 vs 23.02); over the whole loop both reach about 1.1-1.2 cm aligned
+  // from 4.24 cm, global points no better there (1.17 vs 1.11 cm). Deterministic for a thread count; CI has the same two cores.
   EXPECT_LT(revisit_error(a), revisit_error(b));
   EXPECT_GT(revisit_psnr(a), revisit_psnr(b));
   // Both improve on the start over the whole loop.
