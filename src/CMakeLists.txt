@@ -86,6 +86,7 @@ add_library(lvba_pipeline
   pipeline/run_html_report.cc
   pipeline/run_options.cc
   pipeline/run_outputs.cc
+  pipeline/trainer_outputs.cc
   pipeline/run_report.cc
   pipeline/run_steps.cc
   pipeline/chunk_plan.cc

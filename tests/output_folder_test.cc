@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "support/read_file.h"
 #include "support/run_command.h"
 #include "support/temp_dir.h"
 #include "util/atomic_directory.h"
@@ -24,10 +25,7 @@ void WriteText(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream file(path);
-  return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-}
+using testing::ReadText;
 
 TEST(OutputFolderRules, MissingEmptyAndOwnEarlierOutputAreAccepted) {
   testing::TempDir dir;

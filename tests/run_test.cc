@@ -14,7 +14,9 @@
 #include "image/image_io.h"
 #include "lidar/scan_io.h"
 #include "pipeline/run_config.h"
+#include "support/read_file.h"
 #include "support/run_command.h"
+#include "support/simulated_run.h"
 #include "support/temp_dir.h"
 #include "util/error.h"
 
@@ -24,31 +26,14 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kLvba = LVBA_BINARY;
 
-nlohmann::json ReadJson(const std::string& path) {
-  std::ifstream f(path);
-  return nlohmann::json::parse(f);
-}
+using testing::ReadJson;
 
 // One simulated run shared by the tests: 10 frames, drifting LiDAR, rough cameras.
-class Run : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new testing::TempDir();
-    const auto sim = testing::RunCommand(kLvba + " simulate --out " + *dir_ / "sim" +
-                                         " --frames 10 --width 320 --height 240 --pose-noise 0.05,0.5 --seed 2");
-    ASSERT_EQ(sim.exit_code, 0) << sim.output;
-    run_ = new testing::CommandResult(
-        testing::RunCommand(kLvba + " run --dataset " + *dir_ / "sim" + " --no-keyframes --quiet --out " + *dir_ / "out"));
-  }
-  static void TearDownTestSuite() {
-    delete run_;
-    delete dir_;
-  }
-  static testing::TempDir* dir_;
-  static testing::CommandResult* run_;
+struct RunArgs {
+  static constexpr const char* kSimulate = "--frames 10 --width 320 --height 240 --pose-noise 0.05,0.5 --seed 2";
+  static constexpr const char* kRun = "--no-keyframes --quiet";
 };
-testing::TempDir* Run::dir_ = nullptr;
-testing::CommandResult* Run::run_ = nullptr;
+class Run : public testing::SimulatedRunTest<RunArgs> {};
 
 TEST_F(Run, WritesEveryOutputAndMetricsImprove) {
   ASSERT_EQ(run_->exit_code, 0) << run_->output;

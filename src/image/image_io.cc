@@ -42,15 +42,47 @@ ImageRgb8 ReadImageRgb8(const std::string& path, ImageReadInfo* info) {
   return image;
 }
 
-void WriteImagePng(const std::string& path, const ImageRgb8& image) {
-  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.data.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+namespace {
+
+void WriteEncoded(const std::string& path, const cv::Mat& mat, const std::string& extension) {
   std::vector<uint8_t> encoded;
-  if (!cv::imencode(".png", bgr, encoded)) throw IoError(path + ": PNG encoding failed");
+  const std::vector<int> params = {cv::IMWRITE_JPEG_QUALITY, 95};
+  if (!cv::imencode(extension, mat, encoded, params)) throw IoError(path + ": " + extension + " encoding failed");
   AtomicFile file(path);
   file.stream().write(reinterpret_cast<const char*>(encoded.data()), static_cast<std::streamsize>(encoded.size()));
   file.Commit();
+}
+
+cv::Mat Bgr(const ImageRgb8& image) {
+  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.data.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+}  // namespace
+
+void WriteImagePng(const std::string& path, const ImageRgb8& image) { WriteEncoded(path, Bgr(image), ".png"); }
+
+void WriteImageFile(const std::string& path, const ImageRgb8& image) {
+  const size_t dot = path.find_last_of('.');
+  const std::string extension = dot == std::string::npos ? ".png" : path.substr(dot);
+  WriteEncoded(path, Bgr(image), extension);
+}
+
+void WriteDepthPng16(const std::string& path, int width, int height, const std::vector<uint16_t>& values) {
+  const cv::Mat depth(height, width, CV_16UC1, const_cast<uint16_t*>(values.data()));
+  WriteEncoded(path, depth, ".png");
+}
+
+std::vector<uint16_t> ReadDepthPng16(const std::string& path, int* width, int* height) {
+  const cv::Mat depth = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (depth.empty()) throw FormatError(path + ": not a readable image");
+  if (depth.type() != CV_16UC1) throw FormatError(path + ": expected a one-channel 16-bit image");
+  *width = depth.cols, *height = depth.rows;
+  std::vector<uint16_t> values(size_t(depth.cols) * depth.rows);
+  for (int y = 0; y < depth.rows; ++y) std::memcpy(&values[size_t(y) * depth.cols], depth.ptr<uint16_t>(y), depth.cols * 2);
+  return values;
 }
 
 }  // namespace lvba

@@ -101,6 +101,7 @@ void MergeAndWrite(const Dataset& d, const RunOptions& options, const ChunkPlan&
     products.map = options.evaluation.map;
     products.write_pcd = options.write_pcd;
     products.colour_points3D = options.colour_points3D;
+    products.trainer = options.trainer;
     result->counts = WriteRunOutputs(products, out->path(), out_dir);
   }
   result->peak_rss_mib = PeakResidentMiB();

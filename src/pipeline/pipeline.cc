@@ -132,6 +132,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
     if (result.final) products.radiance_map = result.final->map;
     products.write_pcd = options.write_pcd;
     products.colour_points3D = options.colour_points3D;
+    products.trainer = options.trainer;
     result.counts = WriteRunOutputs(products, out.path(), out_dir);
   }
   result.peak_rss_mib = PeakResidentMiB();

@@ -89,6 +89,13 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
       {"evaluation.max_range", "nor farther ones (m; 0: no limit)", &e.map.max_range},
       {"evaluation.max_splat", "largest splat half-size (pixels), render: splat", &e.render.max_splat_half_size},
       {"output.write_pcd", "also write map_rgb.pcd", &o->write_pcd},
+      {"output.images", "images/ for 3DGS / nerfstudio: links, or undistorted PINHOLE copies", &o->trainer.images},
+      {"output.depths", "depths/<stem>.png: LiDAR depth per image, 16-bit millimetres, 0 = none", &o->trainer.depths},
+      {"output.depth_window", "scans on each side of an image's nearest one that give its depth", &o->trainer.depth_window},
+      {"output.transforms_json", "nerfstudio's transforms.json", &o->trainer.transforms_json},
+      {"output.init_points", "points of sparse_pc.ply, the trainers' coloured initial cloud (0: none)", &o->trainer.init_points},
+      {"output.normalize_exposure", "images/ divided by each image's exposure (trainers without appearance codes)",
+       &o->trainer.normalize_exposure},
       {"output.colour_points3D", "points3D RGB: exposure-compensated mean over the track, in frame 0's exposure",
        &o->colour_points3D},
   };

@@ -9,7 +9,7 @@ std::string RunOptions::Check() const {
   if (!problem.empty()) return "visual: " + problem;
   problem = evaluation.Check();
   if (!problem.empty()) return "evaluation: " + problem;
-  return "";
+  return trainer.Check();
 }
 
 }  // namespace lvba

@@ -6,6 +6,7 @@
 
 #include "evaluation/evaluator.h"
 #include "pipeline/lidar_stage.h"
+#include "pipeline/trainer_outputs.h"
 #include "visual/visual_ba_options.h"
 
 namespace lvba {
@@ -18,6 +19,7 @@ struct RunOptions {
   bool evaluate = true;         // colorize-and-render PSNR/SSIM before and after each stage
   bool write_pcd = false;       // also map_rgb.pcd beside map_rgb.ply
   bool colour_points3D = true;  // points3D RGB from the images (run_outputs.h)
+  TrainerOutputOptions trainer;  // images/, depths/, transforms.json, sparse_pc.ply
   std::string Check() const;
 };
 

@@ -12,6 +12,7 @@
 #include "geometry/timed_pose.h"
 #include "geometry/voxel_key.h"
 #include "image/image_io.h"
+#include "pipeline/trainer_outputs.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 
@@ -61,7 +62,12 @@ Reconstruction BuildExportModel(const RunProducts& p) {
   Reconstruction model;
   Camera camera = d.rig.camera;
   camera.camera_id = 1;
-  model.AddCamera(camera);
+  // Trainers read images/ as a PINHOLE camera (trainer_outputs.h): the model then describes those
+  // images, its 2D points carried through the undistortion too (below, after the colours are
+  // taken from the source images at the distorted coordinates).
+  const bool undistort = p.trainer.images && HasDistortion(camera);
+  const Camera pinhole = UndistortedCamera(camera);
+  model.AddCamera(undistort ? pinhole : camera);
   for (size_t i = 0; i < d.camera_frames.size(); ++i) {
     Image image;
     image.image_id = static_cast<image_t>(i + 1);
@@ -85,6 +91,11 @@ Reconstruction BuildExportModel(const RunProducts& p) {
       model.AddPoint3D(exported);
     }
     if (p.colour_points3D) ColourPoints3D(d, p.exposures, &model);
+  }
+  if (undistort) {
+    for (const auto& [id, image] : model.Images()) {
+      for (Point2D& point : model.GetImage(id).points2D) point.xy = pinhole.ImgFromCam(camera.CamFromImg(point.xy));
+    }
   }
   return model;
 }
@@ -201,7 +212,8 @@ ExportCounts WriteRunOutputs(const RunProducts& p, const std::string& dir, const
   counts.observations = model.NumObservations();
   counts.matched_pairs = WriteSeedDatabase(dir + "/database.db", model, d);
   const std::string final_abs = fs::absolute(final_dir).lexically_normal().string();
-  WriteProjectIni(dir + "/project.ini", {final_abs + "/database.db", ImageRoot(d), final_abs + "/sparse/0"});
+  const std::string image_root = p.trainer.images ? final_abs + "/images" : ImageRoot(d);
+  WriteProjectIni(dir + "/project.ini", {final_abs + "/database.db", image_root, final_abs + "/sparse/0"});
   WritePoseFiles(dir, d, p.world_from_lidar, p.world_from_cam);
   WriteExposuresFile(dir + "/exposures.txt", model);
   std::vector<bool> all(d.camera_frames.size(), true);
@@ -213,6 +225,7 @@ ExportCounts WriteRunOutputs(const RunProducts& p, const std::string& dir, const
   const std::vector<Eigen::Vector3f> normals = MapNormals(map, p.plane_points, p.map.voxel_size);
   WriteRadianceMapPly(dir + "/map_rgb.ply", map, &normals);
   if (p.write_pcd) WriteMapPcd(dir + "/map_rgb.pcd", map, normals);
+  WriteTrainerOutputs(d, model, p.world_from_lidar, map, p.trainer, dir);
   counts.map_points = map.Size();
   return counts;
 }

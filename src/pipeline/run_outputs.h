@@ -10,7 +10,9 @@
 //                 projections (row = point2D index); matches and calibrated two_view_geometries
 //                 between each scene point's reference frame and its targets. No descriptors:
 //                 lvba matches photometrically, and COLMAP's triangulator and adjuster need none.
-//   project.ini   for `colmap gui --project_path OUT/project.ini` (database, images, model)
+//   project.ini   for `colmap gui --project_path OUT/project.ini` (database, images, model);
+//                 its image_path is OUT/images when that is written
+//   images/, depths/, transforms.json, sparse_pc.ply   for 3DGS / nerfstudio (trainer_outputs.h)
 //   poses/camera_poses.txt, poses/lidar_poses.txt   TUM world_from_sensor, input timestamps
 //   exposures.txt "name eps", first frame 1
 //   map_rgb.ply   binary: float xyz, uchar rgb (exposure-compensated radiance), float normal
@@ -24,6 +26,7 @@
 #include "dataset/dataset.h"
 #include "evaluation/radiance_map.h"
 #include "lidar/plane_points.h"
+#include "pipeline/trainer_outputs.h"
 #include "scene/reconstruction.h"
 
 namespace lvba {
@@ -41,6 +44,7 @@ struct RunProducts {
   std::shared_ptr<const RadianceMap> radiance_map;
   bool write_pcd = false;
   bool colour_points3D = true;
+  TrainerOutputOptions trainer;  // images/, depths/, transforms.json, sparse_pc.ply
 };
 
 struct ExportCounts {

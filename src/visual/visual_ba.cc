@@ -264,29 +264,33 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
     const Eigen::MatrixXd covariance = problem.TangentCovariance(correction.data());
     if (covariance.rows() == 6) report.correction_covariance = covariance;
   }
-  // Each point's error: the RMS over its patch's pixels, channels and (kept) targets of the radiance
+  // Each point's error: the RMS over its patch's pixels, channels and targets of the radiance
   // difference I_t / eps_t - C / eps_r at the solution, in 8-bit levels (where COLMAP puts the mean
   // reprojection error in pixels). The cost's residual is that difference times w / sigma.
   std::vector<double> squares(blocks.size(), 0.0);
+  std::vector<size_t> counts(blocks.size(), 0);
 #pragma omp parallel for schedule(dynamic, 64)
   for (long b = 0; b < static_cast<long>(blocks.size()); ++b) {
-    if (blocks[b].cost == nullptr) continue;
     const Pair& p = pairs[b];
+    // An outlier block removed from the problem is judged too (Ceres deleted its cost).
+    std::unique_ptr<PhotometricCost> removed;
+    const PhotometricCost* cost = blocks[b].cost;
+    if (cost == nullptr) removed.reset(make_cost(p, report.noise.sigma)), cost = removed.get();
     const double* parameters[] = {poses[p.ref].data(), poses[p.target].data(), &exposures[p.ref], &exposures[p.target]};
-    std::vector<double> residuals(blocks[b].cost->num_residuals());
-    if (!blocks[b].cost->Evaluate(parameters, residuals.data(), nullptr)) continue;
+    std::vector<double> residuals(cost->num_residuals());
+    if (!cost->Evaluate(parameters, residuals.data(), nullptr)) continue;
     const double w = 1.0 / std::sqrt(1.0 / (exposures[p.ref] * exposures[p.ref]) +
                                       1.0 / (exposures[p.target] * exposures[p.target]));
     for (double r : residuals) squares[b] += (r / w) * (r / w);
+    counts[b] = residuals.size();
   }
   std::map<point3D_t, std::pair<double, size_t>> point_squares;
   for (size_t b = 0; b < blocks.size(); ++b) {
-    if (blocks[b].cost == nullptr) continue;
     auto& [sum, count] = point_squares[pairs[b].point];
-    sum += squares[b], count += blocks[b].cost->num_residuals();
+    sum += squares[b], count += counts[b];
   }
   for (const auto& [pid, sum_count] : point_squares) {
-    rec->GetPoint3D(pid).error = report.noise.sigma * std::sqrt(sum_count.first / double(sum_count.second));
+    if (sum_count.second > 0) rec->GetPoint3D(pid).error = report.noise.sigma * std::sqrt(sum_count.first / double(sum_count.second));
   }
   *prior_correction = BlockToPose(correction.data());
   for (image_t id : config_.images) {

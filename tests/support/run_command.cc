@@ -30,4 +30,11 @@ double ColmapAnalyzerValue(const std::string& output, const std::string& key) {
   return std::stod(m[1]);
 }
 
+CommandResult SimulateAndRun(const std::string& lvba, const std::string& dir, const std::string& simulate_args,
+                             const std::string& run_args) {
+  const CommandResult sim = RunCommand(lvba + " simulate --out " + dir + "/sim " + simulate_args);
+  if (sim.exit_code != 0) return {sim.exit_code, "simulate failed: " + sim.output};
+  return RunCommand(lvba + " run --dataset " + dir + "/sim " + run_args + " --out " + dir + "/out");
+}
+
 }  // namespace lvba::testing

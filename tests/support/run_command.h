@@ -11,6 +11,11 @@ struct CommandResult {
 };
 
 CommandResult RunCommand(const std::string& command);
+// `LVBA simulate SIMULATE_ARGS --out DIR/sim`, then `LVBA run --dataset DIR/sim RUN_ARGS --out
+// DIR/out`: the set-up of the suites that judge one whole run. A failed simulation is returned as
+// the result (its exit code and output), so the tests' exit-code check reports it.
+CommandResult SimulateAndRun(const std::string& lvba, const std::string& dir, const std::string& simulate_args,
+                             const std::string& run_args);
 // True when `colmap` is on PATH (scripts/setup.sh installs it).
 bool ColmapAvailable();
 // A number from `colmap model_analyzer` output ("Points: 123"); -1 when the key is missing.

@@ -1,0 +1,191 @@
+#include "pipeline/trainer_outputs.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "dataset/frame_scan.h"
+#include "image/image_io.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "util/nearest_in_time.h"
+#include "util/progress.h"
+
+namespace lvba {
+
+namespace fs = std::filesystem;
+
+std::string TrainerOutputOptions::Check() const {
+  if (depth_window < 0) return "output.depth_window must be >= 0";
+  if (init_points < 0) return "output.init_points must be >= 0";
+  return "";
+}
+
+bool HasDistortion(const Camera& camera) {
+  return camera.model_id != CameraModelId::kPinhole && camera.model_id != CameraModelId::kSimplePinhole;
+}
+
+Camera UndistortedCamera(const Camera& camera) {
+  if (!HasDistortion(camera)) return camera;
+  const Eigen::Matrix3d k = camera.CalibrationMatrix();
+  Camera pinhole = camera;
+  pinhole.model_id = CameraModelId::kPinhole;
+  pinhole.params = {k(0, 0), k(1, 1), k(0, 2), k(1, 2)};
+  return pinhole;
+}
+
+namespace {
+
+uint8_t Channel(float v) { return static_cast<uint8_t>(std::clamp(std::lround(v), 0l, 255l)); }
+
+// The source image resampled onto the model's camera, divided by `divide_by` (1: unchanged).
+ImageRgb8 Resample(const ImageRgb8& source, const Camera& source_camera, const Camera& camera, double divide_by) {
+  const bool same = !HasDistortion(source_camera);
+  ImageRgb8 out(static_cast<int>(camera.width), static_cast<int>(camera.height));
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      Eigen::Vector3f c;
+      if (same) {
+        const uint8_t* s = source.At(x, y);
+        c = Eigen::Vector3f(s[0], s[1], s[2]);
+      } else {
+        const Eigen::Vector3d ray = camera.CamFromImg(Eigen::Vector2d(x + 0.5, y + 0.5));
+        const Eigen::Vector2d px = source_camera.ImgFromCam(ray);
+        if (!SampleBilinear(source, px.x(), px.y(), &c)) c.setZero();
+      }
+      c /= static_cast<float>(divide_by);
+      uint8_t* o = out.At(x, y);
+      for (int k = 0; k < 3; ++k) o[k] = Channel(c[k]);
+    }
+  }
+  return out;
+}
+
+void WriteImages(const Dataset& d, const Reconstruction& model, const TrainerOutputOptions& o, const std::string& dir) {
+  const Camera& camera = model.GetCamera(1);
+  const double eps0 = model.GetImage(1).exposure;
+  const bool link = !HasDistortion(d.rig.camera) && !o.normalize_exposure;
+  Progress progress(link ? "outputs: link images" : "outputs: undistort images", d.camera_frames.size());
+  fs::create_directories(fs::path(dir) / "images");
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long i = 0; i < static_cast<long>(d.camera_frames.size()); ++i) {
+    const Image& image = model.GetImage(static_cast<image_t>(i + 1));
+    const fs::path out = fs::path(dir) / "images" / image.name;
+    if (!fs::is_directory(out.parent_path())) {
+#pragma omp critical(trainer_output_dirs)
+      fs::create_directories(out.parent_path());
+    }
+    if (link) {
+      fs::create_symlink(fs::absolute(d.camera_frames[i].image_path), out);
+    } else {
+      const ImageRgb8 source = ReadImageRgb8(d.camera_frames[i].image_path);
+      const double divide_by = o.normalize_exposure ? image.exposure / eps0 : 1.0;
+      WriteImageFile(out.string(), Resample(source, d.rig.camera, camera, divide_by));
+    }
+    progress.Tick();
+  }
+}
+
+std::string DepthName(const std::string& image_name) {
+  return fs::path(image_name).replace_extension(".png").generic_string();
+}
+
+void WriteDepths(const Dataset& d, const Reconstruction& model, const std::vector<Rigid3d>& world_from_lidar,
+                 int window, const std::string& dir) {
+  const Camera& camera = model.GetCamera(1);
+  const int w = static_cast<int>(camera.width), h = static_cast<int>(camera.height);
+  const long scans = static_cast<long>(d.lidar_frames.size());
+  Progress progress("outputs: depth images", d.camera_frames.size());
+  fs::create_directories(fs::path(dir) / "depths");
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long i = 0; i < static_cast<long>(d.camera_frames.size()); ++i) {
+    const Image& image = model.GetImage(static_cast<image_t>(i + 1));
+    std::vector<float> depth(size_t(w) * h, std::numeric_limits<float>::infinity());
+    if (scans > 0) {
+      const long nearest = static_cast<long>(NearestInTime(d.lidar_frames, d.camera_frames[i].timestamp,
+                                                           [](const LidarFrame& f) { return f.timestamp; }));
+      for (long s = std::max(0l, nearest - window); s <= std::min(scans - 1, nearest + window); ++s) {
+        const Rigid3d cam_from_lidar = image.cam_from_world * world_from_lidar[s];
+        for (const LidarPoint& p : ReadFrameScan(d.lidar_frames[s]).points) {
+          const Eigen::Vector3d pc = cam_from_lidar * p.Position();
+          if (pc.z() < 0.1) continue;
+          const Eigen::Vector2d px = camera.ImgFromCam(pc);
+          if (!(px.x() >= 0 && px.y() >= 0 && px.x() < w && px.y() < h)) continue;
+          float& z = depth[size_t(px.y()) * w + size_t(px.x())];
+          z = std::min(z, static_cast<float>(pc.z()));
+        }
+      }
+    }
+    std::vector<uint16_t> millimetres(depth.size(), 0);
+    for (size_t k = 0; k < depth.size(); ++k) {
+      const double mm = std::round(double(depth[k]) * 1000.0);
+      if (std::isfinite(mm) && mm < 65536.0) millimetres[k] = static_cast<uint16_t>(mm);  // else 0: none
+    }
+    const fs::path out = fs::path(dir) / "depths" / DepthName(image.name);
+    if (!fs::is_directory(out.parent_path())) {
+#pragma omp critical(trainer_output_dirs)
+      fs::create_directories(out.parent_path());
+    }
+    WriteDepthPng16(out.string(), w, h, millimetres);
+    progress.Tick();
+  }
+}
+
+void WriteInitPly(const std::string& path, const RadianceMap& map, size_t points) {
+  const size_t stride = std::max<size_t>(1, (map.Size() + points - 1) / std::max<size_t>(points, 1));
+  std::vector<size_t> kept;
+  for (size_t i = 0; i < map.Size(); i += stride) kept.push_back(i);
+  AtomicFile file(path);
+  std::ostream& s = file.stream();
+  s << "ply\nformat binary_little_endian 1.0\ncomment lvba exposure-compensated map, every " << stride
+    << "th voxel\nelement vertex " << kept.size()
+    << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
+    << "property uchar blue\nend_header\n";
+  for (size_t i : kept) {
+    s.write(reinterpret_cast<const char*>(map.xyz[i].data()), 3 * sizeof(float));
+    const uint8_t rgb[3] = {Channel(map.radiance[i][0]), Channel(map.radiance[i][1]), Channel(map.radiance[i][2])};
+    s.write(reinterpret_cast<const char*>(rgb), 3);
+  }
+  file.Commit();
+}
+
+void WriteTransformsJson(const std::string& path, const Reconstruction& model, bool depths, bool ply) {
+  const Camera& camera = model.GetCamera(1);
+  const Eigen::Matrix3d k = camera.CalibrationMatrix();
+  nlohmann::json j = {{"w", camera.width}, {"h", camera.height}, {"fl_x", k(0, 0)}, {"fl_y", k(1, 1)},
+                      {"cx", k(0, 2)}, {"cy", k(1, 2)}, {"k1", 0.0}, {"k2", 0.0}, {"p1", 0.0}, {"p2", 0.0},
+                      {"camera_model", "OPENCV"}};
+  nlohmann::json frames = nlohmann::json::array();
+  for (const auto& [id, image] : model.Images()) {
+    Eigen::Matrix4d c2w = image.cam_from_world.Inverse().ToMatrix4d();
+    c2w.block<3, 2>(0, 1) *= -1;  // OpenCV camera axes (x right, y down, z forward) -> OpenGL
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r) rows.push_back({c2w(r, 0), c2w(r, 1), c2w(r, 2), c2w(r, 3)});
+    nlohmann::json frame = {{"file_path", "./images/" + image.name}, {"transform_matrix", rows}, {"colmap_im_id", id}};
+    if (depths) frame["depth_file_path"] = "depths/" + DepthName(image.name);
+    frames.push_back(frame);
+  }
+  j["frames"] = frames;
+  j["applied_transform"] = {{1.0, 0.0, 0.0, 0.0}, {0.0, 1.0, 0.0, 0.0}, {0.0, 0.0, 1.0, 0.0}};
+  if (ply) j["ply_file_path"] = "sparse_pc.ply";
+  AtomicFile file(path, false);
+  file.stream() << j.dump(2) << "\n";
+  file.Commit();
+}
+
+}  // namespace
+
+void WriteTrainerOutputs(const Dataset& d, const Reconstruction& model, const std::vector<Rigid3d>& world_from_lidar,
+                         const RadianceMap& map, const TrainerOutputOptions& o, const std::string& dir) {
+  if (model.Images().empty()) return;
+  if (o.images) WriteImages(d, model, o, dir);
+  if (o.depths) WriteDepths(d, model, world_from_lidar, o.depth_window, dir);
+  const bool ply = o.init_points > 0 && map.Size() > 0;
+  if (ply) WriteInitPly(dir + "/sparse_pc.ply", map, static_cast<size_t>(o.init_points));
+  if (o.transforms_json) WriteTransformsJson(dir + "/transforms.json", model, o.depths, ply);
+}
+
+}  // namespace lvba
