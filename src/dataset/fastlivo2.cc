@@ -21,12 +21,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool HasDistortion(const Camera& camera) {
-  return camera.model_id != CameraModelId::kPinhole && camera.model_id != CameraModelId::kSimplePinhole &&
-         std::any_of(camera.params.begin() + (camera.model_id == CameraModelId::kOpenCV ? 4 : 3), camera.params.end(),
-                     [](double p) { return p != 0.0; });
-}
-
 // A pose's timestamp must agree with the file it belongs to when the file is named by its time.
 void CheckNameTime(const std::string& file, double pose_time, const std::string& poses_path, size_t line_index) {
   double t;

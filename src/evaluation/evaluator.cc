@@ -10,6 +10,7 @@
 #include "evaluation/image_metrics.h"
 #include "geometry/timed_pose.h"
 #include "image/image_io.h"
+#include "image/undistort.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/progress.h"
@@ -87,7 +88,12 @@ void ApplyModel(const Reconstruction& model, const std::string& model_dir, Evalu
                       "x" + std::to_string(camera->height) + " but the dataset's images are " +
                       std::to_string(d.rig.camera.width) + "x" + std::to_string(d.rig.camera.height));
   }
-  input->camera = *camera;
+  // lvba's own model of a distorted rig describes the undistorted copies in OUT/images
+  // (pipeline/trainer_outputs.h); the dataset's images are the distorted originals.
+  const Camera undistorted = PinholeOf(d.rig.camera);
+  const bool own_undistorted = !IsPinhole(d.rig.camera) && camera->model_id == undistorted.model_id &&
+                               camera->params == undistorted.params;
+  input->camera = own_undistorted ? d.rig.camera : *camera;
 }
 
 void ApplyExposures(const std::map<std::string, double>& exposures, const std::string& path, EvaluationInput* input) {

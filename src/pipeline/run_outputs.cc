@@ -12,6 +12,7 @@
 #include "geometry/timed_pose.h"
 #include "geometry/voxel_key.h"
 #include "image/image_io.h"
+#include "image/undistort.h"
 #include "pipeline/trainer_outputs.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -65,8 +66,8 @@ Reconstruction BuildExportModel(const RunProducts& p) {
   // Trainers read images/ as a PINHOLE camera (trainer_outputs.h): the model then describes those
   // images, its 2D points carried through the undistortion too (below, after the colours are
   // taken from the source images at the distorted coordinates).
-  const bool undistort = p.trainer.images && HasDistortion(camera);
-  const Camera pinhole = UndistortedCamera(camera);
+  const bool undistort = p.trainer.images && !IsPinhole(camera);
+  const Camera pinhole = PinholeOf(camera);
   model.AddCamera(undistort ? pinhole : camera);
   for (size_t i = 0; i < d.camera_frames.size(); ++i) {
     Image image;

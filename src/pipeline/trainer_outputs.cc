@@ -9,6 +9,7 @@
 
 #include "dataset/frame_scan.h"
 #include "image/image_io.h"
+#include "image/undistort.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/nearest_in_time.h"
@@ -24,44 +25,13 @@ std::string TrainerOutputOptions::Check() const {
   return "";
 }
 
-bool HasDistortion(const Camera& camera) {
-  return camera.model_id != CameraModelId::kPinhole && camera.model_id != CameraModelId::kSimplePinhole;
-}
-
-Camera UndistortedCamera(const Camera& camera) {
-  if (!HasDistortion(camera)) return camera;
-  const Eigen::Matrix3d k = camera.CalibrationMatrix();
-  Camera pinhole = camera;
-  pinhole.model_id = CameraModelId::kPinhole;
-  pinhole.params = {k(0, 0), k(1, 1), k(0, 2), k(1, 2)};
-  return pinhole;
-}
-
 namespace {
 
 uint8_t Channel(float v) { return static_cast<uint8_t>(std::clamp(std::lround(v), 0l, 255l)); }
 
-// The source image resampled onto the model's camera, divided by `divide_by` (1: unchanged).
-ImageRgb8 Resample(const ImageRgb8& source, const Camera& source_camera, const Camera& camera, double divide_by) {
-  const bool same = !HasDistortion(source_camera);
-  ImageRgb8 out(static_cast<int>(camera.width), static_cast<int>(camera.height));
-  for (int y = 0; y < out.height; ++y) {
-    for (int x = 0; x < out.width; ++x) {
-      Eigen::Vector3f c;
-      if (same) {
-        const uint8_t* s = source.At(x, y);
-        c = Eigen::Vector3f(s[0], s[1], s[2]);
-      } else {
-        const Eigen::Vector3d ray = camera.CamFromImg(Eigen::Vector2d(x + 0.5, y + 0.5));
-        const Eigen::Vector2d px = source_camera.ImgFromCam(ray);
-        if (!SampleBilinear(source, px.x(), px.y(), &c)) c.setZero();
-      }
-      c /= static_cast<float>(divide_by);
-      uint8_t* o = out.At(x, y);
-      for (int k = 0; k < 3; ++k) o[k] = Channel(c[k]);
-    }
-  }
-  return out;
+// Each channel divided by `divide_by`, rounded and clamped.
+void DivideBy(double divide_by, ImageRgb8* image) {
+  for (uint8_t& v : image->data) v = Channel(static_cast<float>(v / divide_by));
 }
 
 void WriteImages(const Dataset& d, const Reconstruction& model, const TrainerOutputOptions& o, const std::string& dir) {
@@ -81,9 +51,10 @@ void WriteImages(const Dataset& d, const Reconstruction& model, const TrainerOut
     if (link) {
       fs::create_symlink(fs::absolute(d.camera_frames[i].image_path), out);
     } else {
-      const ImageRgb8 source = ReadImageRgb8(d.camera_frames[i].image_path);
-      const double divide_by = o.normalize_exposure ? image.exposure / eps0 : 1.0;
-      WriteImageFile(out.string(), Resample(source, d.rig.camera, camera, divide_by));
+      ImageRgb8 pixels = ReadImageRgb8(d.camera_frames[i].image_path);
+      if (HasDistortion(d.rig.camera)) pixels = UndistortImage(pixels, d.rig.camera, camera);
+      if (o.normalize_exposure) DivideBy(image.exposure / eps0, &pixels);
+      WriteImageFile(out.string(), pixels);
     }
     progress.Tick();
   }

@@ -2,10 +2,11 @@
 // What 3D Gaussian Splatting, gsplat and nerfstudio read from `lvba run`'s output folder, so a
 // trainer can be pointed at OUT as it is:
 //   images/<name>       every image of the model under its images.txt name: a link to the source
-//                       when the camera is already PINHOLE / SIMPLE_PINHOLE, otherwise undistorted
-//                       onto a PINHOLE camera with the same fx fy cx cy (sparse/0 and database.db
-//                       then describe that camera, their 2D points undistorted alike); with
-//                       normalize_exposure each image is divided by its eps instead (written).
+//                       when the camera has no distortion, otherwise undistorted onto the PINHOLE
+//                       camera with the same fx fy cx cy (image/undistort.h). sparse/0 and
+//                       database.db describe a PINHOLE camera whenever the rig's model is another
+//                       one (their 2D points undistorted alike); with normalize_exposure each
+//                       image is divided by its eps (relative to frame 0's) and written.
 //   depths/<stem>.png   16-bit PNG, millimetres along the camera's z axis, 0 = no depth: the
 //                       nearest LiDAR point per pixel from the scans within +-depth_window of the
 //                       image's nearest scan, placed by the refined LiDAR poses.
@@ -36,10 +37,6 @@ struct TrainerOutputOptions {
   bool normalize_exposure = false;
   std::string Check() const;
 };
-
-// PINHOLE with the camera's fx fy cx cy; the camera itself when it has no distortion.
-Camera UndistortedCamera(const Camera& camera);
-bool HasDistortion(const Camera& camera);
 
 // Writes the files above into `dir`. `model` is the exported model (image id = frame + 1, its
 // camera already undistorted when `options.images`); exposures and poses per dataset frame.

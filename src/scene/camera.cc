@@ -1,5 +1,7 @@
 #include "scene/camera.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace lvba {
@@ -27,6 +29,17 @@ Eigen::Matrix3d Camera::CalibrationMatrix() const {
   Eigen::Matrix3d k;
   k << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1;
   return k;
+}
+
+bool IsPinhole(const Camera& camera) {
+  return camera.model_id == CameraModelId::kPinhole || camera.model_id == CameraModelId::kSimplePinhole;
+}
+
+bool HasDistortion(const Camera& camera) {
+  if (IsPinhole(camera)) return false;
+  const size_t first = camera.model_id == CameraModelId::kOpenCV ? 4 : 3;  // after f(x, y), cx, cy
+  return std::any_of(camera.params.begin() + std::min(first, camera.params.size()), camera.params.end(),
+                     [](double p) { return p != 0.0; });
 }
 
 }  // namespace lvba

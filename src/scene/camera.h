@@ -37,4 +37,9 @@ struct Camera {
   }
 };
 
+// PINHOLE or SIMPLE_PINHOLE: the models 3DGS and most trainers accept.
+bool IsPinhole(const Camera& camera);
+// Another model with a non-zero distortion parameter (an OPENCV camera with k = p = 0 has none).
+bool HasDistortion(const Camera& camera);
+
 }  // namespace lvba
