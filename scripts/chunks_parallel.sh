@@ -38,7 +38,7 @@ abs_dataset=$(jq -r .dataset "$plan/plan.json")
 # {} is a chunk list, {/.} its name without .images: chunk_NNN -> run_NNN beside it.
 ls "$plan"/chunk_*.images | parallel --jobs "$jobs" --halt now,fail=1 \
   "b={/.}; run=\"$plan/run_\${b#chunk_}\"; \"$lvba\" run --dataset \"$abs_dataset\" --format $format --images {} \
-     --no-keyframes --no-eval --quiet --threads $threads --out \"\$run\" $* > \"\$run.log\" 2>&1; rc=\$?; \
+     --no-keyframes --no-eval --no-trainer-outputs --quiet --threads $threads --out \"\$run\" $* > \"\$run.log\" 2>&1; rc=\$?; \
      [ \$rc -eq 0 ] || [ \$rc -eq 3 ] || { tail -n 3 \"\$run.log\"; exit 1; }" \
   || { echo "chunks_parallel: a chunk failed (logs in $plan/run_*.log)"; exit 1; }
 "$lvba" merge-chunks --plan "$plan" --out "$out/merged" --quiet "${config_args[@]}"

@@ -153,6 +153,12 @@ TEST_F(ChunkedRun, MergedResultIsRefinedWithOneExposureScale) {
   for (const auto& c : r["chunks"]) points += c["points3D"].get<size_t>();
   EXPECT_EQ(model.Points3D().size(), points);
   EXPECT_TRUE(model.Validate().empty()) << model.Validate();
+  // The trainer outputs are written once, for the merged recording, not by every chunk.
+  EXPECT_TRUE(fs::is_directory(*dir_ / "chunked/depths"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(*dir_ / "chunked/depths"), fs::directory_iterator()), 20);
+  for (const auto& entry : fs::recursive_directory_iterator(*dir_ / "chunked")) {
+    if (entry.path().filename() == "depths") EXPECT_EQ(entry.path().parent_path(), fs::path(*dir_ / "chunked")) << entry.path();
+  }
   if (testing::ColmapAvailable()) {
     const auto a = testing::RunCommand("colmap model_analyzer --path " + (*dir_ / "chunked/sparse/0"));
     ASSERT_EQ(a.exit_code, 0) << a.output;

@@ -16,7 +16,7 @@ id=$(printf '%03d' "$task")
 dataset=$(jq -r .dataset "$plan/plan.json")
 format=$(jq -r .format "$plan/plan.json")
 set +e
-"$lvba" run --dataset "$dataset" --format "$format" --images "$plan/chunk_$id.images" --no-keyframes --no-eval \
+"$lvba" run --dataset "$dataset" --format "$format" --images "$plan/chunk_$id.images" --no-keyframes --no-eval --no-trainer-outputs \
   --quiet --threads "$threads" --out "$plan/run_$id" "$@" > "$plan/run_$id.log" 2>&1
 rc=$?
 set -e

@@ -27,13 +27,15 @@ namespace {
 // Switches shared by run, demo and merge-chunks, applied over the config file.
 struct RunSwitches {
   std::string config;
-  bool no_global_points = false, no_exposure = false, skip_lidar_ba = false, skip_visual_ba = false, no_eval = false;
+  bool no_global_points = false, no_exposure = false, skip_lidar_ba = false, skip_visual_ba = false, no_eval = false,
+       no_trainer_outputs = false;
   int threads = 0;
   bool quiet = false;
 };
 
 // The on/off switches in one table, so that `lvba run --chunk` forwards to each chunk's run
-// exactly the ones that change the result (not --no-eval: the merge evaluates once).
+// exactly the ones that change the result (not --no-eval: the merge evaluates once; nor
+// --no-trainer-outputs: the merge writes those).
 struct FlagSwitch {
   const char* name;
   bool RunSwitches::*value;
@@ -46,6 +48,9 @@ const FlagSwitch kFlagSwitches[] = {
     {"--skip-lidar-ba", &RunSwitches::skip_lidar_ba, "keep the input LiDAR poses", true},
     {"--skip-visual-ba", &RunSwitches::skip_visual_ba, "stop after the LiDAR stage", true},
     {"--no-eval", &RunSwitches::no_eval, "skip the before/after colorize-and-render evaluation", false},
+    // Chunks get it always: the merge writes these once for the whole recording.
+    {"--no-trainer-outputs", &RunSwitches::no_trainer_outputs,
+     "no images/, depths/, transforms.json or sparse_pc.ply (the 3DGS / nerfstudio outputs)", false},
 };
 
 void AddRunSwitches(CLI::App* cmd, RunSwitches* s) {
@@ -77,6 +82,10 @@ RunOptions OptionsFrom(const RunSwitches& s) {
   if (s.skip_lidar_ba) o.lidar.skip_ba = true;
   if (s.skip_visual_ba) o.skip_visual_ba = true;
   if (s.no_eval) o.evaluate = false;
+  if (s.no_trainer_outputs) {
+    o.trainer.images = o.trainer.depths = o.trainer.transforms_json = false;
+    o.trainer.init_points = 0;
+  }
   if (s.threads > 0) omp_set_num_threads(s.threads);
   Progress::SetQuiet(s.quiet);
   const std::string problem = o.Check();

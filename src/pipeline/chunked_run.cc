@@ -164,7 +164,8 @@ RunResult RunChunkedPipeline(const Dataset& d, const RunOptions& options, const 
     run_dirs.push_back(ChunkRunDir(chunks_dir, k));
     ChildCommand c;
     c.argv = {self, "run", "--dataset", plan.dataset, "--format", plan.format, "--images", ChunkImagesPath(chunks_dir, k),
-              "--no-keyframes", "--no-eval", "--quiet", "--threads", std::to_string(chunked.threads_per_job),
+              "--no-keyframes", "--no-eval", "--no-trainer-outputs", "--quiet", "--threads",
+              std::to_string(chunked.threads_per_job),
               "--out", run_dirs.back()};
     c.argv.insert(c.argv.end(), chunked.child_args.begin(), chunked.child_args.end());
     c.log_path = run_dirs.back() + ".log";
