@@ -11,6 +11,9 @@ target_compile_definitions(lvba_test_support PRIVATE
   LVBA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 target_include_directories(lvba_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lvba_test_support PUBLIC lvba_core lvba_dataset lvba_simulator)
+# Support that runs pipeline stages, for the suites that link the pipeline anyway.
+add_library(lvba_test_pipeline_support support/visual_street.cc)
+target_link_libraries(lvba_test_pipeline_support PUBLIC lvba_test_support lvba_pipeline)
 
 # One executable per area keeps link time low on 2 cores. `label` is the executable's ctest label:
 # unit (no data, no binaries, seconds each: `scripts/test.sh --quick`), integration (whole runs,
@@ -57,10 +60,10 @@ target_link_libraries(lidar_ba_tests PRIVATE lvba_pipeline)
 lvba_add_test(visual_tests unit direct_solver_test.cc photometric_cost_test.cc photometric_noise_test.cc pose_prior_test.cc)
 # Ceres' manifold invariant checks (ceres/manifold_test_utils.h) are gmock matchers.
 target_link_libraries(visual_tests PRIVATE GTest::gmock)
-target_link_libraries(visual_tests PRIVATE lvba_visual lvba_pipeline)
+target_link_libraries(visual_tests PRIVATE lvba_visual lvba_pipeline lvba_test_pipeline_support)
 # Whole visual BA runs on simulated streets (tens of seconds each).
 lvba_add_test(visual_ba_tests integration photometric_adjuster_test.cc visual_ba_test.cc visual_rig_error_test.cc visual_loop_test.cc)
-target_link_libraries(visual_ba_tests PRIVATE lvba_visual lvba_pipeline)
+target_link_libraries(visual_ba_tests PRIVATE lvba_visual lvba_pipeline lvba_test_pipeline_support)
 lvba_add_test(run_tests integration run_test.cc run_faults_test.cc degenerate_scene_test.cc trainer_outputs_test.cc)
 target_link_libraries(run_tests PRIVATE lvba_pipeline)
 target_compile_definitions(run_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>")

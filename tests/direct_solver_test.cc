@@ -11,8 +11,7 @@
 #include "geometry/rigid3.h"
 #include "pipeline/lidar_stage.h"
 #include "pipeline/visual_stage.h"
-#include "support/simulated_dataset.h"
-#include "support/temp_dir.h"
+#include "support/visual_street.h"
 #include "visual/direct_solver.h"
 #include "visual/photometric_cost.h"
 #include "visual/pose_manifold.h"
@@ -114,13 +113,9 @@ TEST(DirectSolver, PosePriorsOnTheManifoldPullEveryPoseOntoItsPriorAndHoldConsta
 
 // One photometric solve (one level, one outer iteration) of a simulated street, with each solver.
 TEST(DirectSolver, PhotometricBundleAdjustmentReachesCeresOptimum) {
-  testing::TempDir dir;
-  SimulatorOptions sim = testing::SmallStreet(4, 0.03, 0.3);
-  sim.frames = 10;
-  const Dataset dataset = testing::SimulateAndLoadAllFrames(sim, dir / "sim");
-  LidarStageOptions lo;
-  lo.skip_ba = true;
-  const LidarStageResult lidar = RunLidarStage(dataset, lo);
+  const testing::VisualStreet street(4, 0.03, 0.3, 10);
+  const Dataset& dataset = street.dataset;
+  const LidarStageResult& lidar = street.lidar;
   VisualBAOptions options;
   options.pyramid_levels = 2;
   options.outer_iterations = 1;

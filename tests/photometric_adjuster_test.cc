@@ -6,8 +6,7 @@
 
 #include "pipeline/lidar_stage.h"
 #include "pipeline/visual_stage.h"
-#include "support/simulated_dataset.h"
-#include "support/temp_dir.h"
+#include "support/visual_street.h"
 #include "visual/scene_points.h"
 #include "visual/visual_ba.h"
 
@@ -15,13 +14,9 @@ namespace lvba {
 namespace {
 
 TEST(PhotometricBundleAdjuster, CountsBlocksExactlyAndHoldsConstantBlocks) {
-  testing::TempDir dir;
-  SimulatorOptions sim = testing::SmallStreet(4, 0.03, 0.3);
-  sim.frames = 6;
-  const Dataset dataset = testing::SimulateAndLoadAllFrames(sim, dir / "sim");
-  LidarStageOptions lo;
-  lo.skip_ba = true;
-  const LidarStageResult lidar = RunLidarStage(dataset, lo);
+  const testing::VisualStreet street(4, 0.03, 0.3, 6);
+  const Dataset& dataset = street.dataset;
+  const LidarStageResult& lidar = street.lidar;
   VisualBAOptions options;
   options.pyramid_levels = 1;
   const VisualFrames frames = LoadVisualFrames(dataset, lidar, options);

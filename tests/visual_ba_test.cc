@@ -11,6 +11,7 @@
 #include "simulator/simulator.h"
 #include "support/simulated_dataset.h"
 #include "support/temp_dir.h"
+#include "support/visual_street.h"
 #include "visual/photometric_cost.h"
 
 namespace lvba {
@@ -108,12 +109,9 @@ TEST_F(VisualBA, ConvergesFromTenCentimetresAndOneDegreeAndRecoversExposures) {
 // photometric optimum of a common camera shift is furthest from the truth (docs/method.md, Visual BA):
 // the same bounds hold because the cameras as a whole follow the LiDAR map.
 TEST(VisualBAOtherStreet, MeetsTheSameBounds) {
-  testing::TempDir dir;
-  const Dataset d = testing::SimulateAndLoadAllFrames(testing::SmallStreet(5, 0.1, 1.0), dir / "sim");
-  LidarStageOptions lo;
-  lo.skip_ba = true;
-  const VisualStageResult r = RunVisualStage(d, RunLidarStage(d, lo), VisualBAOptions());
-  ExpectIssueBounds(r, d);  // measured 0.29 cm
+  const testing::VisualStreet street(5, 0.1, 1.0);
+  const VisualStageResult r = RunVisualStage(street.dataset, street.lidar, VisualBAOptions());
+  ExpectIssueBounds(r, street.dataset);  // measured 0.29 cm
 }
 
 TEST_F(VisualBA, WithoutExposureEstimationPsnrIsLower) {
