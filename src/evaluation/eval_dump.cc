@@ -80,7 +80,7 @@ void WriteRadianceMapPly(const std::string& path, const RadianceMap& map, const 
   for (size_t i = 0; i < map.Size(); ++i) {
     s.write(reinterpret_cast<const char*>(map.xyz[i].data()), 3 * sizeof(float));
     uint8_t rgb[3];
-    for (int c = 0; c < 3; ++c) rgb[c] = static_cast<uint8_t>(std::clamp(std::lround(map.radiance[i][c]), 0l, 255l));
+    for (int c = 0; c < 3; ++c) rgb[c] = ToByte(map.radiance[i][c]);
     s.write(reinterpret_cast<const char*>(rgb), 3);
     if (normals != nullptr) s.write(reinterpret_cast<const char*>((*normals)[i].data()), 3 * sizeof(float));
   }

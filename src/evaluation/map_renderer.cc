@@ -72,7 +72,7 @@ RenderedImage RenderRadianceMap(const RadianceMap& map, const Camera& camera, co
     out.valid[k] = 1;
     const Eigen::Vector3f c = static_cast<float>(exposure) * map.radiance[winner[k]];
     uint8_t* px = out.image.data.data() + k * 3;
-    for (int ch = 0; ch < 3; ++ch) px[ch] = static_cast<uint8_t>(std::clamp(std::lround(c[ch]), 0l, 255l));
+    for (int ch = 0; ch < 3; ++ch) px[ch] = ToByte(c[ch]);
   }
   return out;
 }

@@ -1,6 +1,8 @@
 #pragma once
 // An 8-bit RGB image in memory, row-major, channels interleaved (R, G, B).
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -26,6 +28,9 @@ struct ImageRgb8 {
 bool SampleBilinear(const ImageRgb8& image, double x, double y, Eigen::Vector3f* rgb);
 
 // Luminance (Rec. 601 weights) of an RGB value.
+// A value on the 8-bit scale, rounded and clamped to [0, 255].
+inline uint8_t ToByte(double v) { return static_cast<uint8_t>(std::clamp(std::lround(v), 0l, 255l)); }
+
 inline float Luminance(const Eigen::Vector3f& rgb) { return 0.299f * rgb[0] + 0.587f * rgb[1] + 0.114f * rgb[2]; }
 
 }  // namespace lvba

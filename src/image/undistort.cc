@@ -24,7 +24,7 @@ ImageRgb8 UndistortImage(const ImageRgb8& image, const Camera& distorted, const 
       Eigen::Vector3f rgb;
       if (!SampleBilinear(image, source.x(), source.y(), &rgb)) continue;
       uint8_t* px = out.At(x, y);
-      for (int c = 0; c < 3; ++c) px[c] = static_cast<uint8_t>(std::clamp(std::lround(rgb[c]), 0l, 255l));
+      for (int c = 0; c < 3; ++c) px[c] = ToByte(rgb[c]);
     }
   }
   return out;

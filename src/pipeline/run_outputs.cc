@@ -23,8 +23,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-uint8_t Channel(float v) { return static_cast<uint8_t>(std::clamp(std::lround(v), 0l, 255l)); }
-
 // RGB of every point3D: the mean over its observations of I / eps (bilinear at the observation),
 // times frame 0's exposure. Per image in parallel, summed in image order (deterministic).
 void ColourPoints3D(const Dataset& d, const std::vector<double>& exposures, Reconstruction* model) {
@@ -52,7 +50,7 @@ void ColourPoints3D(const Dataset& d, const std::vector<double>& exposures, Reco
   const float scale = n > 0 ? static_cast<float>(exposures[0]) : 1.0f;
   for (const auto& [pid, sum_count] : sums) {
     const Eigen::Vector3f c = scale * sum_count.first / float(sum_count.second);
-    model->GetPoint3D(pid).color = {Channel(c[0]), Channel(c[1]), Channel(c[2])};
+    model->GetPoint3D(pid).color = {ToByte(c[0]), ToByte(c[1]), ToByte(c[2])};
   }
 }
 
@@ -179,8 +177,8 @@ void WriteMapPcd(const std::string& path, const RadianceMap& map, const std::vec
     << "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << map.Size() << "\nDATA ascii\n"
     << std::setprecision(9);
   for (size_t i = 0; i < map.Size(); ++i) {
-    const uint32_t rgb = (uint32_t(Channel(map.radiance[i][0])) << 16) | (uint32_t(Channel(map.radiance[i][1])) << 8) |
-                         uint32_t(Channel(map.radiance[i][2]));
+    const uint32_t rgb = (uint32_t(ToByte(map.radiance[i][0])) << 16) | (uint32_t(ToByte(map.radiance[i][1])) << 8) |
+                         uint32_t(ToByte(map.radiance[i][2]));
     s << map.xyz[i].x() << " " << map.xyz[i].y() << " " << map.xyz[i].z() << " " << rgb << " " << normals[i].x() << " "
       << normals[i].y() << " " << normals[i].z() << "\n";
   }

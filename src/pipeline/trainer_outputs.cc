@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "dataset/frame_scan.h"
+#include "evaluation/eval_dump.h"
 #include "image/image_io.h"
 #include "image/undistort.h"
 #include "util/atomic_file.h"
@@ -27,11 +28,9 @@ std::string TrainerOutputOptions::Check() const {
 
 namespace {
 
-uint8_t Channel(float v) { return static_cast<uint8_t>(std::clamp(std::lround(v), 0l, 255l)); }
-
 // Each channel divided by `divide_by`, rounded and clamped.
 void DivideBy(double divide_by, ImageRgb8* image) {
-  for (uint8_t& v : image->data) v = Channel(static_cast<float>(v / divide_by));
+  for (uint8_t& v : image->data) v = ToByte(v / divide_by);
 }
 
 void WriteImages(const Dataset& d, const Reconstruction& model, const TrainerOutputOptions& o, const std::string& dir) {
@@ -105,22 +104,15 @@ void WriteDepths(const Dataset& d, const Reconstruction& model, const std::vecto
   }
 }
 
-void WriteInitPly(const std::string& path, const RadianceMap& map, size_t points) {
+// Every k-th voxel of the map, so that about `points` remain.
+RadianceMap Thinned(const RadianceMap& map, size_t points) {
   const size_t stride = std::max<size_t>(1, (map.Size() + points - 1) / std::max<size_t>(points, 1));
-  std::vector<size_t> kept;
-  for (size_t i = 0; i < map.Size(); i += stride) kept.push_back(i);
-  AtomicFile file(path);
-  std::ostream& s = file.stream();
-  s << "ply\nformat binary_little_endian 1.0\ncomment lvba exposure-compensated map, every " << stride
-    << "th voxel\nelement vertex " << kept.size()
-    << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
-    << "property uchar blue\nend_header\n";
-  for (size_t i : kept) {
-    s.write(reinterpret_cast<const char*>(map.xyz[i].data()), 3 * sizeof(float));
-    const uint8_t rgb[3] = {Channel(map.radiance[i][0]), Channel(map.radiance[i][1]), Channel(map.radiance[i][2])};
-    s.write(reinterpret_cast<const char*>(rgb), 3);
+  RadianceMap thinned;
+  for (size_t i = 0; i < map.Size(); i += stride) {
+    thinned.xyz.push_back(map.xyz[i]);
+    thinned.radiance.push_back(map.radiance[i]);
   }
-  file.Commit();
+  return thinned;
 }
 
 void WriteTransformsJson(const std::string& path, const Reconstruction& model, bool depths, bool ply) {
@@ -155,7 +147,7 @@ void WriteTrainerOutputs(const Dataset& d, const Reconstruction& model, const st
   if (o.images) WriteImages(d, model, o, dir);
   if (o.depths) WriteDepths(d, model, world_from_lidar, o.depth_window, dir);
   const bool ply = o.init_points > 0 && map.Size() > 0;
-  if (ply) WriteInitPly(dir + "/sparse_pc.ply", map, static_cast<size_t>(o.init_points));
+  if (ply) WriteRadianceMapPly(dir + "/sparse_pc.ply", Thinned(map, static_cast<size_t>(o.init_points)), nullptr);
   if (o.transforms_json) WriteTransformsJson(dir + "/transforms.json", model, o.depths, ply);
 }
 

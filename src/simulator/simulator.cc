@@ -63,7 +63,7 @@ ImageRgb8 Render(const Scene& scene, const Camera& camera, const Rigid3d& world_
       for (int c = 0; c < 3; ++c) {
         const uint64_t index = (uint64_t(y) * image.width + x) * 3 + c;
         const double value = exposure * sum[c] / 16.0 * 255.0 + noise_sigma * Gaussian(seed, 1000 + frame, index);
-        px[c] = static_cast<uint8_t>(std::clamp(std::lround(value), 0l, 255l));
+        px[c] = ToByte(value);
       }
     }
   }
