@@ -38,6 +38,23 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# ROS1 bag reading: Debian's librosbag-storage-dev and the sensor/nav/geometry message headers
+# (no ROS runtime). Their pkg-config files name a pluginlib .pc that Debian's ROS 2 pluginlib does
+# not ship, so the parts are found one by one.
+find_path(LVBA_ROSBAG_INCLUDE_DIR rosbag/bag.h REQUIRED)
+find_path(LVBA_SENSOR_MSGS_INCLUDE_DIR sensor_msgs/PointCloud2.h REQUIRED)
+find_path(LVBA_NAV_MSGS_INCLUDE_DIR nav_msgs/Odometry.h REQUIRED)
+set(LVBA_ROS_INCLUDE_DIRS ${LVBA_ROSBAG_INCLUDE_DIR} ${LVBA_SENSOR_MSGS_INCLUDE_DIR} ${LVBA_NAV_MSGS_INCLUDE_DIR})
+foreach(sub pluginlib class_loader rcpputils rcutils ament_index_cpp)
+  if(IS_DIRECTORY /usr/include/${sub}/${sub})
+    list(APPEND LVBA_ROS_INCLUDE_DIRS /usr/include/${sub})
+  endif()
+endforeach()
+set(LVBA_ROS_LIBRARIES)
+foreach(lib rosbag_storage roslz4 rostime cpp_common roscpp_serialization console_bridge boost_filesystem)
+  find_library(LVBA_ROS_LIB_${lib} ${lib} REQUIRED)
+  list(APPEND LVBA_ROS_LIBRARIES ${LVBA_ROS_LIB_${lib}})
+endforeach()
 
 add_subdirectory(src)
 add_subdirectory(colmap_io)

@@ -24,15 +24,18 @@ command -v parallel >/dev/null || { echo "chunks_parallel: GNU parallel is missi
 cores=$(nproc 2>/dev/null || echo 2)
 threads=$(( cores / jobs > 0 ? cores / jobs : 1 ))
 config_args=()
+dataset_args=()  # a bag's --rig and topics: the plan and the merge load the dataset too
 for ((i = 1; i <= $#; i++)); do
-  if [ "${!i}" = "--config" ]; then
-    next=$((i + 1))
-    config_args+=(--config "$(realpath "${!next}")")
-  fi
+  next=$((i + 1))
+  case "${!i}" in
+    --config) config_args+=(--config "$(realpath "${!next}")") ;;
+    --rig | --bag-cache) dataset_args+=("${!i}" "$(realpath "${!next}")") ;;
+    --lidar-topic | --image-topic | --pose-topic | --initial-poses) dataset_args+=("${!i}" "${!next}") ;;
+  esac
 done
 
 plan=$out/plan
-"$lvba" chunk-plan --dataset "$dataset" --chunk "$chunk" --overlap "$overlap" --out "$plan"
+"$lvba" chunk-plan --dataset "$dataset" --chunk "$chunk" --overlap "$overlap" --out "$plan" "${dataset_args[@]}"
 format=$(jq -r .format "$plan/plan.json")
 abs_dataset=$(jq -r .dataset "$plan/plan.json")
 # {} is a chunk list, {/.} its name without .images: chunk_NNN -> run_NNN beside it.
@@ -41,4 +44,4 @@ ls "$plan"/chunk_*.images | parallel --jobs "$jobs" --halt now,fail=1 \
      --no-keyframes --no-eval --no-trainer-outputs --quiet --threads $threads --out \"\$run\" $* > \"\$run.log\" 2>&1; rc=\$?; \
      [ \$rc -eq 0 ] || [ \$rc -eq 3 ] || { tail -n 3 \"\$run.log\"; exit 1; }" \
   || { echo "chunks_parallel: a chunk failed (logs in $plan/run_*.log)"; exit 1; }
-"$lvba" merge-chunks --plan "$plan" --out "$out/merged" --quiet "${config_args[@]}"
+"$lvba" merge-chunks --plan "$plan" --out "$out/merged" --quiet "${config_args[@]}" "${dataset_args[@]}"

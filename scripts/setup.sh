@@ -10,6 +10,7 @@ PACKAGES=(
   libeigen3-dev libceres-dev libopencv-dev libpcl-dev libflann-dev
   libgtest-dev libgmock-dev libsqlite3-dev sqlite3
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev
+  librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
   colmap xvfb xauth jq parallel
 )
 

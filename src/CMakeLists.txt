@@ -36,8 +36,17 @@ add_library(lvba_dataset
   dataset/kitti_calib.cc
   dataset/kitti_odometry.cc
   dataset/kitti_raw.cc
+  dataset/ros_image.cc
+  dataset/ros_message_definition.cc
+  dataset/ros_point_cloud.cc
+  dataset/rosbag_dataset.cc
 )
-target_link_libraries(lvba_dataset PUBLIC lvba_core lvba_lidar PRIVATE lvba_image yaml-cpp)  # dataset.h uses lidar/
+target_link_libraries(lvba_dataset PUBLIC lvba_core lvba_lidar PRIVATE lvba_image yaml-cpp nlohmann_json::nlohmann_json
+                      opencv_core opencv_imgproc opencv_imgcodecs)  # dataset.h uses lidar/
+# ROS1 bags (rosbag_dataset.cc only): Debian's rosbag_storage and the message headers; its bag.h
+# includes the ROS 2 pluginlib, whose headers live one folder deeper than usual.
+target_include_directories(lvba_dataset SYSTEM PRIVATE ${LVBA_ROS_INCLUDE_DIRS})
+target_link_libraries(lvba_dataset PRIVATE ${LVBA_ROS_LIBRARIES})
 
 # The rig simulator (scene, textures, trajectories, sensors) with ground truth.
 add_library(lvba_simulator

@@ -40,7 +40,7 @@ lvba_add_test(colmap_interop_tests integration colmap_interop_test.cc)
 lvba_add_test(cli_tests integration cli_test.cc output_folder_test.cc)
 target_compile_definitions(cli_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>")
 add_dependencies(cli_tests lvba)
-lvba_add_test(dataset_tests unit dataset_test.cc kitti_odometry_test.cc fastlivo2_test.cc)
+lvba_add_test(dataset_tests unit dataset_test.cc kitti_odometry_test.cc fastlivo2_test.cc ros_messages_test.cc)
 # OpenCV writes the grey / 16-bit / resized images the loader must handle.
 target_link_libraries(dataset_tests PRIVATE opencv_core opencv_imgcodecs opencv_imgproc)
 lvba_add_test(simulator_tests integration simulator_test.cc)
@@ -83,3 +83,17 @@ lvba_add_test(chunked_run_tests integration chunked_run_test.cc)
 target_link_libraries(chunked_run_tests PRIVATE lvba_pipeline)
 target_compile_definitions(chunked_run_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>" LVBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(chunked_run_tests lvba)
+
+# Bags of every message kind and time convention, written by rosbag_storage's writer.
+add_executable(lvba_write_test_bag tools/write_test_bag.cc)
+target_link_libraries(lvba_write_test_bag PRIVATE lvba_dataset lvba_lidar lvba_image opencv_core opencv_imgcodecs
+                      opencv_imgproc ${LVBA_ROS_LIBRARIES})
+target_include_directories(lvba_write_test_bag SYSTEM PRIVATE ${LVBA_ROS_INCLUDE_DIRS})
+lvba_add_test(rosbag_tests integration rosbag_test.cc)
+target_compile_definitions(rosbag_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>"
+                           LVBA_WRITE_TEST_BAG="$<TARGET_FILE:lvba_write_test_bag>")
+add_dependencies(rosbag_tests lvba lvba_write_test_bag)
+lvba_add_test(kitti_rosbag_tests data kitti_rosbag_test.cc)
+target_compile_definitions(kitti_rosbag_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>"
+                           LVBA_WRITE_TEST_BAG="$<TARGET_FILE:lvba_write_test_bag>")
+add_dependencies(kitti_rosbag_tests lvba lvba_write_test_bag)

@@ -324,8 +324,11 @@ TEST_F(FolderDataset, MissingFolderOrUnknownLayout) {
   fs::create_directories(dir / "empty");
   EXPECT_NE(LoadError(dir / "empty").find("unknown dataset layout"), std::string::npos);
   DatasetLoadOptions o = AllFrames();
-  o.format = "rosbag";
+  o.format = "rosbag2";
   EXPECT_NE(LoadError(Source(), o).find("format must be"), std::string::npos);
+  // A ROS 2 bag is named as such.
+  std::ofstream(dir / "rec.db3") << "x";
+  EXPECT_NE(LoadError(dir / "rec.db3").find("ROS 2 bag"), std::string::npos);
 }
 
 TEST(ScanIo, ReadsBinPcdAndPlyAndDropsNonFinitePoints) {

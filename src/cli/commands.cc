@@ -4,7 +4,9 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <map>
 #include <memory>
 
@@ -15,6 +17,7 @@
 #include "cli/run_commands.h"
 #include "colmap_io/model_io.h"
 #include "dataset/dataset_loader.h"
+#include "dataset/rosbag_dataset.h"
 #include "evaluation/evaluator.h"
 #include "geometry/timed_pose.h"
 #include "pipeline/lidar_stage.h"
@@ -119,6 +122,27 @@ void AddInspect(CLI::App* app) {
   auto opt = std::make_shared<DatasetArgs>();
   AddDatasetOptions(cmd, opt.get());
   cmd->callback([opt] {
+    if (opt->load.format == "rosbag" || (opt->load.format == "auto" && std::filesystem::path(opt->dir).extension() == ".bag")) {
+      // The topic table needs no rig; the dataset summary follows when there is one.
+      std::cout << "topics:\n";
+      for (const BagTopic& t : ListBagTopics(opt->dir)) {
+        const double span = t.last_time - t.first_time;
+        std::cout << "  " << t.topic << "  " << t.type << "  " << t.count << " messages";
+        if (t.count > 1 && span > 0) {
+          std::ostringstream rate;
+          rate << std::fixed << std::setprecision(1) << (t.count - 1) / span;
+          std::cout << "  " << rate.str() << " Hz";
+        }
+        std::cout << "\n";
+      }
+      const std::string rig = opt->load.rosbag.rig_path.empty()
+                                  ? (std::filesystem::path(opt->dir).parent_path() / "rig.yaml").string()
+                                  : opt->load.rosbag.rig_path;
+      if (!std::filesystem::exists(rig)) {
+        std::cout << "(no rig.yaml: pass --rig to load the frames)\n";
+        return;
+      }
+    }
     const Dataset d = LoadFromArgs(opt.get());
     double path = 0;
     for (size_t i = 1; i < d.camera_frames.size(); ++i) {

@@ -3,6 +3,7 @@
 
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "dataset/dataset_loader.h"
 
@@ -21,6 +22,11 @@ struct DatasetArgs {
 std::pair<double, double> ParsePair(const std::string& text, const std::string& option);
 
 void AddDatasetOptions(CLI::App* cmd, DatasetArgs* args);
+// --rig, --lidar-topic, --image-topic, --pose-topic, --bag-cache (part of AddDatasetOptions; also
+// for merge-chunks, which reloads the dataset).
+void AddRosbagOptions(CLI::App* cmd, RosbagOptions* rosbag);
+// The same options again as arguments (absolute paths), for the `lvba run` of each chunk.
+std::vector<std::string> RosbagArgs(const RosbagOptions& rosbag);
 Dataset LoadFromArgs(DatasetArgs* args);
 
 }  // namespace lvba

@@ -71,6 +71,8 @@ std::vector<std::string> ChildArgs(const RunSwitches& s, const DatasetArgs& data
     args.insert(args.end(), {"--initial-poses", std::filesystem::absolute(data.load.initial_poses).string()});
   }
   if (!data.perturb_cameras.empty()) args.insert(args.end(), {"--perturb-cameras", data.perturb_cameras});
+  const std::vector<std::string> rosbag = RosbagArgs(data.load.rosbag);
+  args.insert(args.end(), rosbag.begin(), rosbag.end());
   return args;
 }
 
@@ -304,13 +306,15 @@ void AddMergeChunks(CLI::App* app) {
   struct Options {
     RunSwitches switches;
     std::string plan, out, initial_poses;
+    RosbagOptions rosbag;
     std::vector<std::string> runs;
     bool overwrite = false;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--plan", opt->plan, "plan folder (plan.json)")->required();
   cmd->add_option("--runs", opt->runs, "run output of each chunk, in order (default: PLAN/run_NNN)");
-  cmd->add_option("--initial-poses", opt->initial_poses, "kitti_odometry: as given to the chunk runs");
+  cmd->add_option("--initial-poses", opt->initial_poses, "kitti_odometry, rosbag: as given to the chunk runs");
+  AddRosbagOptions(cmd, &opt->rosbag);
   cmd->add_option("--out", opt->out, "output folder (replaced atomically on success)")->required();
   AddOverwriteFlag(cmd, &opt->overwrite);
   AddRunSwitches(cmd, &opt->switches);
@@ -320,6 +324,7 @@ void AddMergeChunks(CLI::App* app) {
     DatasetLoadOptions load;
     load.format = plan.format;
     load.initial_poses = opt->initial_poses;
+    load.rosbag = opt->rosbag;
     load.image_list = opt->plan + "/all.images";
     load.select_keyframes = false;
     Dataset dataset = LoadDataset(plan.dataset, load);

@@ -8,6 +8,7 @@
 #include "dataset/folder_format.h"
 #include "dataset/kitti_odometry.h"
 #include "dataset/kitti_raw.h"
+#include "dataset/rosbag_dataset.h"
 #include "geometry/pose_noise.h"
 #include "image/image_io.h"
 #include "util/error.h"
@@ -60,12 +61,9 @@ void KeepListedImages(const std::string& path, Dataset* dataset) {
   std::map<std::string, size_t> index;
   for (size_t i = 0; i < dataset->camera_frames.size(); ++i) index[dataset->camera_frames[i].name] = i;
   std::vector<bool> keep(dataset->camera_frames.size(), false);
-  TextLineReader reader(path);
-  std::string line;
-  while (reader.NextDataLine(&line)) {
-    const std::string name = Trim(line);
+  for (const std::string& name : ReadImageList(path)) {
     const auto it = index.find(name);
-    if (it == index.end()) reader.Fail("image " + name + " is not in the dataset " + dataset->root);
+    if (it == index.end()) throw FormatError(path + ": image " + name + " is not in the dataset " + dataset->root);
     keep[it->second] = true;
   }
   std::vector<CameraFrame> kept;
@@ -83,11 +81,27 @@ void KeepListedImages(const std::string& path, Dataset* dataset) {
 
 }  // namespace
 
+std::set<std::string> ReadImageList(const std::string& path) {
+  std::set<std::string> names;
+  TextLineReader reader(path);
+  std::string line;
+  while (reader.NextDataLine(&line)) names.insert(Trim(line));
+  if (names.empty()) throw FormatError(path + ": lists no image");
+  return names;
+}
+
+bool IsNewKeyframe(const DatasetLoadOptions& options, const Rigid3d& last_kept, const Rigid3d& candidate) {
+  return TranslationDifference(last_kept, candidate) >= options.keyframe_distance ||
+         RotationDifferenceDeg(last_kept.rotation, candidate.rotation) >= options.keyframe_rotation_deg;
+}
+
 std::string DatasetLoadOptions::Check() const {
-  const std::vector<std::string> formats = {"auto", "folder", "kitti_raw", "kitti_odometry", "fastlivo2"};
+  const std::vector<std::string> formats = {"auto", "folder", "kitti_raw", "kitti_odometry", "fastlivo2", "rosbag"};
   if (std::find(formats.begin(), formats.end(), format) == formats.end()) {
-    return "format must be auto, folder, kitti_raw, kitti_odometry or fastlivo2, not '" + format + "'";
+    return "format must be auto, folder, kitti_raw, kitti_odometry, fastlivo2 or rosbag, not '" + format + "'";
   }
+  const std::string rosbag_problem = rosbag.Check();
+  if (!rosbag_problem.empty()) return rosbag_problem;
   if (first_frame < 0) return "the first frame must be >= 0";
   if (last_frame >= 0 && last_frame <= first_frame) return "the frame range a:b needs b > a";
   if (!(keyframe_distance >= 0)) return "keyframe_distance must be >= 0";
@@ -112,6 +126,14 @@ void ParseFrameRange(const std::string& text, DatasetLoadOptions* options) {
 }
 
 std::string DetectDatasetFormat(const std::string& dir) {
+  const std::string extension = fs::path(dir).extension().string();
+  if (extension == ".bag") {
+    if (!fs::is_regular_file(dir)) throw IoError(dir + ": bag file not found");
+    return "rosbag";
+  }
+  if (extension == ".db3" || extension == ".mcap") {
+    throw FormatError(dir + ": a ROS 2 bag; lvba reads ROS1 bags (.bag): convert it first (e.g. `rosbags-convert`)");
+  }
   if (!fs::is_directory(dir)) throw IoError(dir + ": dataset folder not found");
   if (LooksLikeFastLivo2(dir)) return "fastlivo2";
   if (fs::exists(dir + "/rig.yaml")) return "folder";
@@ -134,13 +156,9 @@ void SelectFrames(const DatasetLoadOptions& options, Dataset* dataset) {
   }
   std::vector<size_t> kept;
   for (int i = first; i < last; ++i) {
-    if (!kept.empty() && options.select_keyframes) {
-      const Rigid3d& a = cameras[kept.back()].world_from_cam;
-      const Rigid3d& b = cameras[i].world_from_cam;
-      if (TranslationDifference(a, b) < options.keyframe_distance &&
-          RotationDifferenceDeg(a.rotation, b.rotation) < options.keyframe_rotation_deg) {
-        continue;
-      }
+    if (!kept.empty() && options.select_keyframes &&
+        !IsNewKeyframe(options, cameras[kept.back()].world_from_cam, cameras[i].world_from_cam)) {
+      continue;
     }
     kept.push_back(static_cast<size_t>(i));
   }
@@ -153,7 +171,12 @@ void SelectFrames(const DatasetLoadOptions& options, Dataset* dataset) {
   }
   cameras = std::move(new_cameras);
   if (gt && !gt->world_from_cam.empty()) gt->world_from_cam = std::move(new_gt_cams);
+  SelectLidarFrames(dataset);
+}
 
+void SelectLidarFrames(Dataset* dataset) {
+  const std::vector<CameraFrame>& cameras = dataset->camera_frames;
+  std::optional<GroundTruth>& gt = dataset->ground_truth;
   std::vector<LidarFrame>& lidars = dataset->lidar_frames;
   auto time_of = [](const LidarFrame& f) { return f.timestamp; };
   const size_t begin = NearestInTime(lidars, cameras.front().timestamp, time_of);
@@ -183,6 +206,8 @@ Dataset LoadDataset(const std::string& dir, const DatasetLoadOptions& options) {
     dataset = ReadFastLivo2(dir);
   } else if (format == "kitti_raw") {
     dataset = ReadKittiRaw(dir);
+  } else if (format == "rosbag") {
+    dataset = ReadRosbag(dir, options);  // selects the frames while it reads
   } else {
     dataset = ReadKittiOdometry(dir, options.initial_poses);
   }
@@ -191,7 +216,7 @@ Dataset LoadDataset(const std::string& dir, const DatasetLoadOptions& options) {
   }
   if (dataset.lidar_frames.empty()) throw FormatError(dir + ": no LiDAR frames");
   if (dataset.camera_frames.empty()) throw FormatError(dir + ": no camera frames");
-  SelectFrames(options, &dataset);
+  if (format != "rosbag") SelectFrames(options, &dataset);
   if (options.perturb_cameras_m > 0 || options.perturb_cameras_deg > 0) {
     for (CameraFrame& frame : dataset.camera_frames) {
       // Seeded by the image's name (FNV-1a), so a chunk's run draws the same error for an image

@@ -13,17 +13,21 @@
 //                  one at each end) stay for the LiDAR map; those nearest to a kept camera frame
 //                  are marked as keyframes.
 
+#include <set>
 #include <string>
 
 #include "dataset/dataset.h"
+#include "dataset/rosbag_options.h"
 
 namespace lvba {
 
 struct DatasetLoadOptions {
-  // "auto", "folder", "kitti_raw", "kitti_odometry", "fastlivo2".
+  // "auto", "folder", "kitti_raw", "kitti_odometry", "fastlivo2", "rosbag".
   std::string format = "auto";
-  // KITTI odometry only: TUM world_from_lidar poses replacing the ground truth as initial poses.
+  // KITTI odometry: TUM world_from_lidar poses replacing the ground truth as initial poses.
+  // rosbag: TUM poses replacing the pose topic (in the rig's pose_frame).
   std::string initial_poses;
+  RosbagOptions rosbag;
   // Camera frame range [first_frame, last_frame); last_frame < 0 means to the end.
   int first_frame = 0;
   int last_frame = -1;
@@ -46,7 +50,7 @@ struct DatasetLoadOptions {
 // Parses "a:b", "a:", ":b" or "a" (a single frame) into the options' frame range.
 void ParseFrameRange(const std::string& text, DatasetLoadOptions* options);
 
-// "fastlivo2" when DIR/all_image/ and DIR/all_pcd_body/ exist, "folder" when DIR/rig.yaml exists, "kitti_raw" when DIR/oxts exists, "kitti_odometry" when
+// "rosbag" for a .bag file, "fastlivo2" when DIR/all_image/ and DIR/all_pcd_body/ exist, "folder" when DIR/rig.yaml exists, "kitti_raw" when DIR/oxts exists, "kitti_odometry" when
 // DIR/calib.txt and DIR/times.txt exist; throws IoError otherwise, saying what was looked for.
 std::string DetectDatasetFormat(const std::string& dir);
 
@@ -54,5 +58,14 @@ Dataset LoadDataset(const std::string& dir, const DatasetLoadOptions& options = 
 
 // Applies the frame range and keyframe selection (part of LoadDataset; exposed for tests).
 void SelectFrames(const DatasetLoadOptions& options, Dataset* dataset);
+
+// The pieces of SelectFrames for a reader that selects while it streams (rosbag):
+// the keyframe test against the last kept camera pose,
+bool IsNewKeyframe(const DatasetLoadOptions& options, const Rigid3d& last_kept, const Rigid3d& candidate);
+// the names of an --images file (IoError / FormatError naming the file and line),
+std::set<std::string> ReadImageList(const std::string& path);
+// and the LiDAR frames for the kept camera frames (those within their span plus the nearest at
+// each end; the nearest to a camera frame marked as keyframes).
+void SelectLidarFrames(Dataset* dataset);
 
 }  // namespace lvba

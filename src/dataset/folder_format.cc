@@ -84,9 +84,7 @@ void LinkInto(const std::string& source, const std::string& destination) {
   if (ec) throw IoError(destination + ": cannot link to " + source + " (" + ec.message() + ")");
 }
 
-}  // namespace
-
-Rig ReadRigYaml(const std::string& path) {
+YAML::Node LoadRigYaml(const std::string& path) {
   if (!fs::is_regular_file(path)) throw IoError(path + ": rig file not found");
   YAML::Node root;
   try {
@@ -95,7 +93,23 @@ Rig ReadRigYaml(const std::string& path) {
     throw FormatError(WhereInFile(path, e.mark.line + 1, "not valid YAML: " + e.msg));
   }
   if (!root.IsMap()) throw FormatError(path + ": expected a YAML map with camera, lidar_from_cam");
-  CheckKeys(path, root, {"camera", "lidar_from_cam", "time_offset"}, "");
+  return root;
+}
+
+Rigid3d RigidFromYaml(const std::string& path, const YAML::Node& root, const std::string& key) {
+  const std::vector<double> m = Numbers(path, Required(path, root, key), key);
+  if (m.size() != 16) {
+    YamlFail(path, root[key], key + " needs 16 numbers (row-major 4x4), found " + std::to_string(m.size()));
+  }
+  const Eigen::Matrix4d matrix = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(m.data());
+  if ((matrix.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9 ||
+      (matrix.topLeftCorner<3, 3>() * matrix.topLeftCorner<3, 3>().transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3) {
+    YamlFail(path, root[key], key + " is not a rigid transform (rotation not orthonormal or last row not 0 0 0 1)");
+  }
+  return Rigid3d::FromMatrix4d(matrix);
+}
+
+Rig RigFromYaml(const std::string& path, const YAML::Node& root) {
   Rig rig;
   const YAML::Node camera = Required(path, root, "camera");
   CheckKeys(path, camera, {"model", "width", "height", "params"}, " in camera");
@@ -114,19 +128,33 @@ Rig ReadRigYaml(const std::string& path) {
   rig.camera.params = Numbers(path, Required(path, camera, "params"), "camera.params");
   const std::string problem = rig.camera.Validate();
   if (!problem.empty()) YamlFail(path, camera, "camera: " + problem);
-  const std::vector<double> m = Numbers(path, Required(path, root, "lidar_from_cam"), "lidar_from_cam");
-  if (m.size() != 16) {
-    YamlFail(path, root["lidar_from_cam"], "lidar_from_cam needs 16 numbers (row-major 4x4), found " +
-                                               std::to_string(m.size()));
-  }
-  const Eigen::Matrix4d matrix = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(m.data());
-  if ((matrix.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9 ||
-      (matrix.topLeftCorner<3, 3>() * matrix.topLeftCorner<3, 3>().transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3) {
-    YamlFail(path, root["lidar_from_cam"], "lidar_from_cam is not a rigid transform (rotation not orthonormal or last row not 0 0 0 1)");
-  }
-  rig.lidar_from_cam = Rigid3d::FromMatrix4d(matrix);
+  rig.lidar_from_cam = RigidFromYaml(path, root, "lidar_from_cam");
   if (root["time_offset"]) rig.time_offset = As<double>(path, root["time_offset"], "time_offset");
   return rig;
+}
+
+}  // namespace
+
+Rig ReadRigYaml(const std::string& path) {
+  const YAML::Node root = LoadRigYaml(path);
+  CheckKeys(path, root, {"camera", "lidar_from_cam", "time_offset"}, "");
+  return RigFromYaml(path, root);
+}
+
+RigWithPoseFrame ReadRigYamlWithPoseFrame(const std::string& path) {
+  const YAML::Node root = LoadRigYaml(path);
+  CheckKeys(path, root, {"camera", "lidar_from_cam", "time_offset", "pose_frame", "lidar_from_imu"}, "");
+  RigWithPoseFrame result;
+  result.rig = RigFromYaml(path, root);
+  const std::string frame = root["pose_frame"] ? As<std::string>(path, root["pose_frame"], "pose_frame") : "lidar";
+  if (frame != "lidar" && frame != "imu") YamlFail(path, root["pose_frame"], "pose_frame must be lidar or imu, not '" + frame + "'");
+  result.poses_are_imu = frame == "imu";
+  if (result.poses_are_imu) {
+    result.lidar_from_imu = RigidFromYaml(path, root, "lidar_from_imu");
+  } else if (root["lidar_from_imu"]) {
+    YamlFail(path, root["lidar_from_imu"], "lidar_from_imu is used only with pose_frame: imu");
+  }
+  return result;
 }
 
 void WriteRigYaml(const std::string& path, const Rig& rig) {

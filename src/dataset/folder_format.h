@@ -24,6 +24,16 @@ void WriteFolderDataset(const std::string& dir, const Dataset& dataset);
 
 // rig.yaml on its own (also written by the simulator).
 Rig ReadRigYaml(const std::string& path);
+
+// rig.yaml of a recording whose poses may be of another body (rosbag input): `pose_frame: lidar`
+// (default) or `pose_frame: imu` with `lidar_from_imu` (row-major 4x4, x_lidar = lidar_from_imu *
+// x_imu), for front-ends whose odometry is the IMU's (FAST-LIVO2, R3LIVE).
+struct RigWithPoseFrame {
+  Rig rig;
+  bool poses_are_imu = false;
+  Rigid3d lidar_from_imu;
+};
+RigWithPoseFrame ReadRigYamlWithPoseFrame(const std::string& path);
 void WriteRigYaml(const std::string& path, const Rig& rig);
 
 }  // namespace lvba
