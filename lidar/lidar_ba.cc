@@ -1,5 +1,7 @@
 #include "lidar/lidar_ba.h"
 
+#include <stdexcept>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <omp.h>
@@ -139,6 +141,9 @@ double TotalPlaneCost(const std::vector<PlaneVoxel>& voxels, const std::vector<R
 
 LidarBAResult RunLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scans,
                          const std::vector<Rigid3d>& initial, const LidarBAOptions& options) {
+  const std::string problem = options.Check();
+  if (!problem.empty()) throw std::invalid_argument("RunLidarBA: " + problem);
+  if (scans.size() != initial.size()) throw std::invalid_argument("RunLidarBA: one initial pose per scan");
   LidarBAResult result;
   result.world_from_scan = initial;
   const size_t m = scans.size();

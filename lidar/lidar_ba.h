@@ -58,6 +58,7 @@ struct LidarBAResult {
 };
 
 // `scans[j]`: scan j's points in its own frame (already filtered); `initial_world_from_scan[j]`.
+// Throws std::invalid_argument when the options do not pass Check() or the sizes differ.
 LidarBAResult RunLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scans,
                          const std::vector<Rigid3d>& initial_world_from_scan, const LidarBAOptions& options);
 

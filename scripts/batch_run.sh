@@ -10,8 +10,9 @@
 #   street_gsp0  /tmp/sim  -  --no-global-points --no-keyframes
 # Writes OUT_ROOT/NAME/ per run, OUT_ROOT/results.csv (name,method,psnr,ssim,coverage,status) and
 # OUT_ROOT/results.md. status is ok, degraded (lvba exit 3: a stage had nothing to optimise, the
-# outputs hold its input poses) or failed. Exit code: 1 if any run failed, else 3 if any was
-# degraded, else 0.
+# outputs hold its input poses), flagged (fewer than half the frames scored, as the comparison
+# scripts flag a peer) or failed. Exit code: 1 if any run failed, else 3 if any was degraded or
+# flagged, else 0.
 set -uo pipefail
 if [ $# -ne 2 ]; then
   sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'
@@ -26,10 +27,10 @@ mkdir -p "$root_out"
 csv=$root_out/results.csv md=$root_out/results.md
 echo "name,method,psnr,ssim,coverage,status" > "$csv.tmp"
 {
-  echo "| sequence | input PSNR | input SSIM | LiDAR BA PSNR | LiDAR BA SSIM | LVBA PSNR | LVBA SSIM | status |"
-  echo "|---|---|---|---|---|---|---|---|"
+  echo "| sequence | input PSNR | input SSIM | LiDAR BA PSNR | LiDAR BA SSIM | LVBA PSNR | LVBA SSIM | registered / frames | status |"
+  echo "|---|---|---|---|---|---|---|---|---|"
 } > "$md.tmp"
-failed=0 degraded=0
+failed=0 degraded=0 flagged=0
 line_number=0
 while IFS= read -r line || [ -n "$line" ]; do
   line_number=$((line_number + 1))
@@ -52,6 +53,12 @@ while IFS= read -r line || [ -n "$line" ]; do
     status=ok
     [ $rc -eq 3 ] && status=degraded degraded=1
     report=$root_out/$name/report.json
+    # The comparison scripts' rule: a result scored on fewer than half the frames is flagged.
+    if jq -e '.metrics.final != null and .metrics.initial != null and .metrics.final.n_images * 2 < .metrics.initial.n_images' \
+      "$report" > /dev/null; then
+      status=flagged
+      flagged=1
+    fi
     for pair in "input:initial" "LiDAR BA:after_lidar_ba" "LVBA:final"; do
       jq -r --arg n "$name" --arg m "${pair%%:*}" --arg k "${pair##*:}" \
         --arg st "$status" \
@@ -59,12 +66,12 @@ while IFS= read -r line || [ -n "$line" ]; do
         "$report" >> "$csv.tmp"
     done
     jq -r --arg n "$name" --arg st "$status" 'def f(x; d): if x == null then "-" else (x * d | round / d | tostring) end;
-      .metrics as $m | "| \($n) | \(f($m.initial.psnr; 100)) | \(f($m.initial.ssim; 1000)) | \(f($m.after_lidar_ba.psnr; 100)) | \(f($m.after_lidar_ba.ssim; 1000)) | \(f($m.final.psnr; 100)) | \(f($m.final.ssim; 1000)) | \($st) |"' \
+      .metrics as $m | "| \($n) | \(f($m.initial.psnr; 100)) | \(f($m.initial.ssim; 1000)) | \(f($m.after_lidar_ba.psnr; 100)) | \(f($m.after_lidar_ba.ssim; 1000)) | \(f($m.final.psnr; 100)) | \(f($m.final.ssim; 1000)) | \($m.final.n_images // "-") / \($m.initial.n_images // "-") | \($st) |"' \
       "$report" >> "$md.tmp"
   else
     echo "batch_run: $name failed: $(tail -n 1 "$root_out/$name.txt")"
     echo "$name,,,,,failed" >> "$csv.tmp"
-    echo "| $name | - | - | - | - | - | - | failed: see $name.txt |" >> "$md.tmp"
+    echo "| $name | - | - | - | - | - | - | - | failed: see $name.txt |" >> "$md.tmp"
     failed=1
   fi
 done < "$list"
@@ -72,5 +79,5 @@ mv "$csv.tmp" "$csv"
 mv "$md.tmp" "$md"
 cat "$md"
 if [ $failed -ne 0 ]; then exit 1; fi
-if [ $degraded -ne 0 ]; then exit 3; fi
+if [ $degraded -ne 0 ] || [ $flagged -ne 0 ]; then exit 3; fi
 exit 0

@@ -9,10 +9,12 @@
 # bundle_adjuster with the intrinsics fixed. bundle_adjuster fixes its gauge by its own choice of
 # images and can change the scale (it did on a forward drive of KITTI), so its result is aligned
 # to the input poses by a similarity (lvba align-model) before it is judged; the table says so.
-# Writes OUT/comparison.md (the table) and keeps every intermediate in OUT/.
+# Writes OUT/comparison.md (the table; when a method registered fewer frames than the others, a
+# second table scores all on the frames all have) and keeps every intermediate in OUT/. Exit code
+# 3 when a method registered fewer than half the frames (its row says FLAGGED).
 set -euo pipefail
 if [ $# -lt 2 ]; then
-  sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 dataset=$1 out=$2
@@ -43,23 +45,59 @@ colmap feature_extractor --database_path "$out/colmap/database.db" --image_path 
   --image_list_path "$out/image_list.txt" --ImageReader.single_camera 1 \
   --ImageReader.camera_model "$cam_model" --ImageReader.camera_params "$cam_params" \
   --SiftExtraction.use_gpu 0 > "$out/colmap/log.txt" 2>&1
+t1=$(now)
 colmap sequential_matcher --database_path "$out/colmap/database.db" --SiftMatching.use_gpu 0 >> "$out/colmap/log.txt" 2>&1
+t2=$(now)
 "$lvba" model-from-poses --dataset "$dataset" "${extra[@]}" --database "$out/colmap/database.db" --out "$out/colmap/input" >> "$out/colmap/log.txt"
 colmap point_triangulator --database_path "$out/colmap/database.db" --image_path "$image_path" \
   --input_path "$out/colmap/input" --output_path "$out/colmap/triangulated" >> "$out/colmap/log.txt" 2>&1
+t3=$(now)
 colmap bundle_adjuster --input_path "$out/colmap/triangulated" --output_path "$out/colmap/adjusted" \
   --BundleAdjustment.refine_focal_length 0 --BundleAdjustment.refine_principal_point 0 \
   --BundleAdjustment.refine_extra_params 0 >> "$out/colmap/log.txt" 2>&1
-t_colmap=$(elapsed "$t0" "$(now)")
+t4=$(now)
+t_colmap=$(elapsed "$t0" "$t4")
+t_colmap_steps="extract $(elapsed "$t0" "$t1"), match $(elapsed "$t1" "$t2"), triangulate $(elapsed "$t2" "$t3"), BA $(elapsed "$t3" "$t4")"
 "$lvba" align-model --dataset "$dataset" "${extra[@]}" --model "$out/colmap/adjusted" --out "$out/colmap/aligned" >> "$out/colmap/log.txt"
 
-echo "== lvba eval of each"
+echo "== lvba eval of each, on its own frames and on the frames all registered"
 eval_input_and_lvba "$dataset" "$out" "${extra[@]}"
 "$lvba" eval --dataset "$dataset" "${extra[@]}" --model "$out/colmap/aligned" --out "$out/eval_colmap" > /dev/null 2>&1
+total=$(frames_of "$out/eval_input/report.json")
+n_common=$(common_images "$out/common.images" "$out/lvba/sparse/0" "$out/colmap/aligned")
+if [ "$n_common" -gt 0 ] && [ "$n_common" -lt "$total" ]; then
+  common=(--images "$out/common.images")
+  "$lvba" eval --dataset "$dataset" "${extra[@]}" "${common[@]}" --out "$out/eval_input_common" > /dev/null 2>&1
+  "$lvba" eval --dataset "$dataset" "${extra[@]}" "${common[@]}" --model "$out/lvba/sparse/0" \
+    --lidar-poses "$out/lvba/poses/lidar_poses.txt" --out "$out/eval_lvba_common" > /dev/null 2>&1
+  "$lvba" eval --dataset "$dataset" "${extra[@]}" "${common[@]}" --model "$out/colmap/aligned" \
+    --out "$out/eval_colmap_common" > /dev/null 2>&1
+fi
 
 {
+  echo "Each method on the frames it registered:"
+  echo
   eval_header
-  eval_row "input poses" "$out/eval_input/report.json" "-" "the dataset's poses, exposures 1"
-  eval_row "COLMAP 3.8 known-pose BA" "$out/eval_colmap/report.json" "$t_colmap" "similarity-aligned to the input poses; exposures 1"
-  eval_row "lvba" "$out/eval_lvba/report.json" "$t_lvba" "LiDAR BA + visual BA, with exposures"
+  eval_row "input poses" "$out/eval_input/report.json" "-" "the dataset's poses, exposures 1" "$total"
+  eval_row "COLMAP 3.8 known-pose BA" "$out/eval_colmap/report.json" "$t_colmap" "$t_colmap_steps; similarity-aligned to the input poses; exposures 1" "$total"
+  eval_row "lvba" "$out/eval_lvba/report.json" "$t_lvba" "LiDAR BA + visual BA, with exposures" "$total"
+  if [ "$n_common" -eq "$total" ]; then
+    echo
+    echo "Every method registered all $total frames: the rows above are on the same frames."
+  elif [ "$n_common" -gt 0 ]; then
+    echo
+    echo "On the $n_common frames all registered (the map coloured from those frames only):"
+    echo
+    eval_header
+    eval_row "input poses" "$out/eval_input_common/report.json" "-" "" "$n_common"
+    eval_row "COLMAP 3.8 known-pose BA" "$out/eval_colmap_common/report.json" "-" "" "$n_common"
+    eval_row "lvba" "$out/eval_lvba_common/report.json" "-" "" "$n_common"
+  else
+    echo
+    echo "No frame was registered by every method: there is no common subset to score."
+  fi
 } | tee "$out/comparison.md"
+if any_flagged "$total" "$out/eval_colmap/report.json" "$out/eval_lvba/report.json"; then
+  echo "compare_colmap: a method registered fewer than half the $total frames (flagged above)"
+  exit 3
+fi

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "support/jacobian_check.h"
+
 #include <random>
 
 #include "camera/camera_model.h"
@@ -82,16 +84,10 @@ TEST(CameraModel, JacobianMatchesNumericDifferences) {
       const Eigen::Vector3d point(u(rng) * 3, u(rng) * 2, 2.0 + u(rng));
       Eigen::Matrix<double, 2, 3> analytic;
       CameraModelImgFromCam(model, params, point, &analytic);
-      Eigen::Matrix<double, 2, 3> numeric;
-      const double h = 1e-6;
-      for (int k = 0; k < 3; ++k) {
-        Eigen::Vector3d plus = point, minus = point;
-        plus[k] += h;
-        minus[k] -= h;
-        numeric.col(k) = (CameraModelImgFromCam(model, params, plus) -
-                          CameraModelImgFromCam(model, params, minus)) / (2 * h);
-      }
-      EXPECT_LT((analytic - numeric).norm(), 1e-5 * (1 + numeric.norm())) << CameraModelName(model);
+      const auto image_of = [&, model = model, &params = params](const Eigen::VectorXd& delta) {
+        return Eigen::VectorXd(CameraModelImgFromCam(model, params, Eigen::Vector3d(point + delta)));
+      };
+      EXPECT_TRUE(testing::JacobianMatchesNumeric(analytic, image_of)) << CameraModelName(model);
     }
   }
 }
@@ -120,6 +116,26 @@ TEST(Camera, ValidateNamesTheProblem) {
   camera.params[0] = 500;
   camera.width = 0;
   EXPECT_NE(camera.Validate(), "");
+}
+
+}  // namespace
+}  // namespace lvba
+
+namespace lvba {
+namespace {
+
+// The shared Jacobian check itself: it passes the right Jacobian and names the wrong column.
+TEST(JacobianCheck, PassesTheRightJacobianAndNamesAWrongColumn) {
+  Eigen::MatrixXd right(2, 2);
+  right << 2, 0, 0, 3;
+  const auto f = [](const Eigen::VectorXd& x) { return Eigen::Vector2d(2 * x[0] + x[0] * x[0], 3 * x[1]).eval(); };
+  const auto as_vector = [&](const Eigen::VectorXd& x) { return Eigen::VectorXd(f(x)); };
+  EXPECT_TRUE(testing::JacobianMatchesNumeric(right, as_vector));
+  Eigen::MatrixXd wrong = right;
+  wrong(1, 1) = 3.01;
+  const ::testing::AssertionResult result = testing::JacobianMatchesNumeric(wrong, as_vector);
+  EXPECT_FALSE(result);
+  EXPECT_NE(std::string(result.message()).find("column 1"), std::string::npos) << result.message();
 }
 
 }  // namespace

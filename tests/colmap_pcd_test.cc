@@ -11,6 +11,7 @@
 
 #include "colmap_io/model_io.h"
 #include "interop/colmap_pcd_export.h"
+#include "interop/colmap_pcd_frames.h"
 #include "interop/colmap_pcd_import.h"
 #include "simulator/simulator.h"
 #include "support/run_command.h"
@@ -84,8 +85,66 @@ TEST_F(ColmapPcd, ExportWritesMapCameraAndInitPose) {
   EXPECT_NEAR(summary_.init_rotation.yaw, std::atan2(r(1, 0), r(0, 0)), 1e-9);
   EXPECT_NEAR(summary_.init_rotation.pitch, std::asin(-r(2, 0)), 1e-9);
   EXPECT_NEAR(summary_.init_rotation.roll, std::atan2(r(2, 1), r(2, 2)), 1e-9);
+  // The init pose belongs to image 1, so both init ids are given (with only id2 Colmap-PCD puts it
+  // on image 2).
+  std::ifstream options(e + "/mapper_options.txt");
+  std::string first, second;
+  std::getline(options, first), std::getline(options, second);
+  EXPECT_EQ(first, "--Mapper.init_image_id1 1");
+  EXPECT_EQ(second, "--Mapper.init_image_id2 2");
   // Level map: the cameras' mean up is the map's z.
   EXPECT_GT((map_from_world_.rotation * -(dataset_.camera_frames[0].world_from_cam.rotation * Eigen::Vector3d::UnitY())).z(), 0.99);
+}
+
+// Colmap-PCD's own code for the first image's pose, transcribed (commit 9cd7d9b):
+//   src/sfm/incremental_mapper.cc, IncrementalMapper::RegisterInitialImagePairByDepthProj:
+//     roll = DegToRad(init_image_roll); pitch = -DegToRad(init_image_pitch);
+//     yaw = -DegToRad(init_image_yaw);
+//     R_wc = AngleAxis(yaw, UnitY) * AngleAxis(pitch, UnitX) * AngleAxis(roll, UnitZ);
+//     t_wc = (-init_image_y, -init_image_z, init_image_x);
+//     image1.Qvec = R_wc^T, image1.Tvec = -R_wc^T t_wc   (cam_from_world of its internal world)
+//   src/lidar/ply.cc, PointCloudProcess::PointCloudDirectionTrans: the map's (x, y, z) becomes
+//     (-y, -z, x) in that internal world.
+// Our export must produce those six numbers for the camera they place, and our import of the model
+// must give back that camera, with the map frame as our world.
+TEST(ColmapPcdConvention, ExportAndImportMatchColmapPcdsInitPoseCode) {
+  struct Init { double x, y, z, roll_deg, pitch_deg, yaw_deg; };
+  for (const Init& in : {Init{0.10, 0.02, 1.71, 0, 0, 30}, Init{2.0, -1.0, 0.5, 0.798, -0.390, 0.0},
+                         Init{-3.0, 4.0, 1.2, 12.0, -7.5, -135.0}}) {
+    const double d = M_PI / 180;
+    const Eigen::Matrix3d r_wc = (Eigen::AngleAxisd(-in.yaw_deg * d, Eigen::Vector3d::UnitY()) *
+                                  Eigen::AngleAxisd(-in.pitch_deg * d, Eigen::Vector3d::UnitX()) *
+                                  Eigen::AngleAxisd(in.roll_deg * d, Eigen::Vector3d::UnitZ()))
+                                     .toRotationMatrix();
+    const Eigen::Vector3d t_wc(-in.y, -in.z, in.x);
+    const Rigid3d int_from_cam(Eigen::Quaterniond(r_wc), t_wc);
+    Eigen::Matrix3d int_from_map;
+    int_from_map << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+    const Rigid3d world_from_cam = Rigid3d(Eigen::Quaterniond(int_from_map.transpose()), Eigen::Vector3d::Zero()) * int_from_cam;
+
+    // Export: the init options for this camera (map frame = world).
+    Eigen::Matrix3d map_from_body;
+    Eigen::Vector3d position;
+    MapBodyFromWorldFromCam(Rigid3d(), world_from_cam, &map_from_body, &position);
+    const RollPitchYaw rpy = RollPitchYawFromRotation(map_from_body);
+    EXPECT_NEAR(position.x(), in.x, 1e-9);
+    EXPECT_NEAR(position.y(), in.y, 1e-9);
+    EXPECT_NEAR(position.z(), in.z, 1e-9);
+    EXPECT_NEAR(rpy.roll / d, in.roll_deg, 1e-7);
+    EXPECT_NEAR(rpy.pitch / d, in.pitch_deg, 1e-7);
+    EXPECT_NEAR(rpy.yaw / d, in.yaw_deg, 1e-7);
+    // Import: the angles back to the camera.
+    const Rigid3d back = WorldFromCamFromMapBody(Rigid3d(), RotationFromRollPitchYaw(rpy), position);
+    EXPECT_LT(TranslationDifference(back, world_from_cam), 1e-9);
+    EXPECT_LT(RotationDifferenceDeg(back.rotation, world_from_cam.rotation), 1e-7);
+    // A camera level and looking along the map's +x with yaw 30 deg looks 30 deg to the left (+y).
+    if (in.yaw_deg == 30) {
+      const Eigen::Vector3d view = world_from_cam.rotation * Eigen::Vector3d::UnitZ();
+      EXPECT_NEAR(view.x(), std::cos(30 * d), 1e-9);
+      EXPECT_NEAR(view.y(), std::sin(30 * d), 1e-9);
+      EXPECT_NEAR(view.z(), 0, 1e-9);
+    }
+  }
 }
 
 TEST_F(ColmapPcd, ImportsAHandMadePosePly) {

@@ -121,9 +121,9 @@ TEST(DirectSolver, PhotometricBundleAdjustmentReachesCeresOptimum) {
   options.outer_iterations = 1;
   options.max_lm_iterations = 200;
   options.function_tolerance = 1e-13;
-  options.solver = "ceres";
+  options.solver = VisualSolverType::kCeres;
   const VisualStageResult ceres_result = RunVisualStage(dataset, lidar, options);
-  options.solver = "direct";
+  options.solver = VisualSolverType::kDirect;
   const VisualStageResult direct = RunVisualStage(dataset, lidar, options);
   ASSERT_EQ(direct.world_from_cam.size(), ceres_result.world_from_cam.size());
   EXPECT_EQ(direct.ba.residual_blocks, ceres_result.ba.residual_blocks);

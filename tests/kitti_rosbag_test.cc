@@ -58,7 +58,7 @@ TEST(KittiRosbag, GivesTheKittiRawLoadersCamerasScansAndResult) {
   // Through the stages from both. After the LiDAR BA (and eq. 1) the cameras agree to millimetres
   // (measured 1.5 mm, 0.007 deg); the final PSNR within 0.3 dB (measured 0.02). The final cameras
   // agree to 2.4 cm only: the visual BA turns those millimetres into centimetres along the road on
-  // 12 frames, its weakly observed direction (issue 16), so they are held to 3 cm here.
+  // 12 frames, its weakly observed direction (docs/method.md), so they are held to 3 cm here.
   const std::string lvba = LVBA_BINARY;
   const std::string kitti_run = lvba + " run --dataset " + testing::KittiRawDrive() + " --frames 0:12";
   const std::string bag_run = lvba + " run --dataset " + bag + " --rig " + bag + ".rig.yaml";

@@ -54,7 +54,7 @@ TEST(KittiRun, EndToEndImprovesOnTheOxtsPoses) {
   const double exposure_part = lidar_cameras - m["after_lidar_ba"]["psnr"].get<double>();
   const double pose_part = m["final"]["psnr"].get<double>() - lidar_cameras;
   // Measured: exposure part +0.79 dB, pose part -0.05 dB (all 51 frames: +1.04 / -0.07). The pose
-  // part is issue 16's open goal (>= +0.3 dB); this bound keeps it from getting worse than the
+  // part's goal (>= +0.3 dB) is open (docs/method.md); this bound keeps it from getting worse than the
   // build that first measured it split (-0.24 dB on all frames with splats).
   EXPECT_GT(exposure_part, 0.4) << lidar_cameras;
   EXPECT_GT(pose_part, -0.15) << lidar_cameras;

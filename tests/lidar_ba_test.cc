@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "support/jacobian_check.h"
+
 #include <Eigen/Eigenvalues>
 #include <random>
 
@@ -75,12 +77,15 @@ TEST(PlaneCost, GradientAndHessianMatchNumericDifferences) {
       for (int j = 0; j < 3; ++j) p[j] = Perturb(poses[j], delta.segment<6>(6 * j));
       return PlaneCost(world(p));
     };
-    const double h = 1e-6, h2 = 1e-4;
+    // The gradient is the cost's 1 x 18 Jacobian.
+    Eigen::MatrixXd gradient(1, 18);
+    for (int x = 0; x < 18; ++x) gradient(0, x) = d.gradient[x / 6][x % 6];
+    const auto cost_of = [&](const Eigen::VectorXd& delta) {
+      return Eigen::VectorXd::Constant(1, f(Eigen::Matrix<double, 18, 1>(delta)));
+    };
+    EXPECT_TRUE(testing::JacobianMatchesNumeric(gradient, cost_of)) << "trial " << trial;
+    const double h2 = 1e-4;
     for (int x = 0; x < 18; ++x) {
-      Eigen::Matrix<double, 18, 1> ex = Eigen::Matrix<double, 18, 1>::Zero();
-      ex[x] = h;
-      const double numeric = (f(ex) - f(-ex)) / (2 * h);
-      EXPECT_NEAR(d.gradient[x / 6][x % 6], numeric, 1e-5 * (1 + std::abs(numeric))) << "trial " << trial << " g " << x;
       // Second differences along pairs of directions: the Hessian of the second-order model.
       for (int y = 0; y < 18; ++y) {
         Eigen::Matrix<double, 18, 1> a = Eigen::Matrix<double, 18, 1>::Zero(), b = a;
@@ -104,6 +109,14 @@ std::vector<std::vector<Eigen::Vector3d>> LoadScans(const Dataset& d, double max
     scans.push_back(DownsampleVoxelGrid(pts, 0.1));
   }
   return scans;
+}
+
+TEST(LidarBA, RefusesOptionsThatFailTheirCheckAndMismatchedInputs) {
+  const std::vector<std::vector<Eigen::Vector3d>> scans(2, std::vector<Eigen::Vector3d>(10, Eigen::Vector3d::Ones()));
+  LidarBAOptions bad;
+  bad.max_lm_iterations = 0;
+  EXPECT_THROW(RunLidarBA(scans, std::vector<Rigid3d>(2), bad), std::invalid_argument);
+  EXPECT_THROW(RunLidarBA(scans, std::vector<Rigid3d>(3), LidarBAOptions()), std::invalid_argument);
 }
 
 TEST(LidarBA, RecoversPerturbedSimulatedPoses) {

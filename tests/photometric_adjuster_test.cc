@@ -44,9 +44,11 @@ TEST(PhotometricBundleAdjuster, CountsBlocksExactlyAndHoldsConstantBlocks) {
     }
   }
   ASSERT_GT(expected_blocks, 100u);
+  config.frames = &frames;
+  config.level = 0;
+  config.priors = priors;
   const Reconstruction before = rec;
-  Rigid3d correction;
-  const AdjusterReport report = PhotometricBundleAdjuster(options, config).Solve(frames, 0, priors, &rec, &correction);
+  const AdjusterReport report = PhotometricBundleAdjuster(options, config).Solve(&rec);
   EXPECT_EQ(report.residual_blocks, expected_blocks);
   EXPECT_GT(report.iterations, 0);
   EXPECT_LT(report.final_cost, report.initial_cost);
@@ -70,6 +72,17 @@ TEST(PhotometricBundleAdjuster, CountsBlocksExactlyAndHoldsConstantBlocks) {
   // share much of their error).
   EXPECT_GT(report.noise.redundancy, 1.0);
   EXPECT_NEAR(report.noise.sigma, report.noise.residual_spread * std::sqrt(report.noise.redundancy), 1e-9);
+  // D at the solution comes back in the report (held at identity in translation by its prior).
+  EXPECT_LT(report.prior_correction.translation.norm(), 1e-3);
+  // A config that cannot build the problem is refused before anything is touched.
+  VisualBAConfig incomplete = config;
+  incomplete.priors.resize(3);
+  const Reconstruction solved = rec;
+  EXPECT_THROW(PhotometricBundleAdjuster(options, incomplete).Solve(&rec), std::invalid_argument);
+  incomplete = config;
+  incomplete.frames = nullptr;
+  EXPECT_THROW(PhotometricBundleAdjuster(options, incomplete).Solve(&rec), std::invalid_argument);
+  EXPECT_EQ(rec.GetImage(1).cam_from_world.translation, solved.GetImage(1).cam_from_world.translation);
 }
 
 }  // namespace

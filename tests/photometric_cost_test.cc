@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/jacobian_check.h"
+
 #include <ceres/autodiff_cost_function.h>
 
 #include <random>
@@ -100,37 +102,29 @@ TEST(PhotometricCost, TangentJacobiansMatchNumericDifferences) {
     Eigen::MatrixXd d_ref, d_tgt;
     Eigen::VectorXd d_er, d_et;
     ASSERT_TRUE(cost.EvaluateTangent(params, r0.data(), &d_ref, &d_tgt, &d_er, &d_et));
-    const double h = 1e-6;
+    // Residuals with one pose moved by a tangent increment, or the exposures by an offset.
+    const auto residuals = [&](const double* r, const double* t, double a, double b) {
+      Eigen::VectorXd out(n);
+      const double* p[4] = {r, t, &a, &b};
+      cost.EvaluateTangent(p, out.data(), nullptr, nullptr, nullptr, nullptr);
+      return out;
+    };
     for (int pose = 0; pose < 2; ++pose) {
-      for (int k = 0; k < 6; ++k) {
-        double delta[6] = {0, 0, 0, 0, 0, 0};
-        double plus[7], minus[7];
-        delta[k] = h;
-        manifold.Plus(pose == 0 ? ref : tgt, delta, plus);
-        delta[k] = -h;
-        manifold.Plus(pose == 0 ? ref : tgt, delta, minus);
-        Eigen::VectorXd rp(n), rm(n);
-        const double* pp[4] = {pose == 0 ? plus : ref, pose == 1 ? plus : tgt, &er, &et};
-        const double* pm[4] = {pose == 0 ? minus : ref, pose == 1 ? minus : tgt, &er, &et};
-        cost.EvaluateTangent(pp, rp.data(), nullptr, nullptr, nullptr, nullptr);
-        cost.EvaluateTangent(pm, rm.data(), nullptr, nullptr, nullptr, nullptr);
-        const Eigen::VectorXd numeric = (rp - rm) / (2 * h);
-        const Eigen::VectorXd analytic = pose == 0 ? d_ref.col(k) : d_tgt.col(k);
-        EXPECT_LT((analytic - numeric).norm(), 1e-4 * (1 + numeric.norm())) << "trial " << trial << " pose " << pose << " k " << k;
-      }
+      const auto moved = [&](const Eigen::VectorXd& delta) {
+        double x[7];
+        manifold.Plus(pose == 0 ? ref : tgt, delta.data(), x);
+        return pose == 0 ? residuals(x, tgt, er, et) : residuals(ref, x, er, et);
+      };
+      EXPECT_TRUE(testing::JacobianMatchesNumeric(pose == 0 ? d_ref : d_tgt, moved, 1e-6, 1e-4))
+          << "trial " << trial << " pose " << pose;
     }
-    for (int e = 0; e < 2; ++e) {
-      double erp = er, etp = et, erm = er, etm = et;
-      (e == 0 ? erp : etp) += h;
-      (e == 0 ? erm : etm) -= h;
-      Eigen::VectorXd rp(n), rm(n);
-      const double* pp[4] = {ref, tgt, &erp, &etp};
-      const double* pm[4] = {ref, tgt, &erm, &etm};
-      cost.EvaluateTangent(pp, rp.data(), nullptr, nullptr, nullptr, nullptr);
-      cost.EvaluateTangent(pm, rm.data(), nullptr, nullptr, nullptr, nullptr);
-      const Eigen::VectorXd numeric = (rp - rm) / (2 * h);
-      EXPECT_LT(((e == 0 ? d_er : d_et) - numeric).norm(), 1e-5 * (1 + numeric.norm())) << "exposure " << e;
-    }
+    const auto exposure_moved = [&](int e) {
+      return [&, e](const Eigen::VectorXd& delta) {
+        return residuals(ref, tgt, er + (e == 0 ? delta[0] : 0), et + (e == 1 ? delta[0] : 0));
+      };
+    };
+    EXPECT_TRUE(testing::JacobianMatchesNumeric(d_er, exposure_moved(0))) << "trial " << trial << " reference exposure";
+    EXPECT_TRUE(testing::JacobianMatchesNumeric(d_et, exposure_moved(1))) << "trial " << trial << " target exposure";
     // Ambient Jacobians (what Ceres sees) times the manifold's PlusJacobian give the tangent ones.
     std::vector<double> j0(n * 7), j1(n * 7), j2(n), j3(n);
     double* jac[4] = {j0.data(), j1.data(), j2.data(), j3.data()};

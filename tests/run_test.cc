@@ -76,7 +76,7 @@ TEST_F(Run, WritesEveryOutputAndMetricsImprove) {
   EXPECT_NE(run_->output.find("PSNR (dB)"), std::string::npos) << run_->output;
 }
 
-// points3D carry colour and error (issue 17): the RGB is the exposure-compensated radiance, so it
+// points3D carry colour and error: the RGB is the exposure-compensated radiance, so it
 // matches each observation's pixel divided by its image's exposure; the error is the patch's RMS
 // photometric difference in 8-bit levels, of the order of the simulator's image noise (2 levels).
 TEST_F(Run, Points3DCarryTheirRadianceAndPhotometricError) {
@@ -176,14 +176,16 @@ TEST(RunConfig, DefaultConfigIsAValidConfigAndKeysApply) {
   RunOptions o;
   ApplyConfigFile(dir / "all.yaml", &o);
   EXPECT_EQ(ConfigToYaml(o), ConfigToYaml(RunOptions()));
-  std::ofstream(dir / "some.yaml") << "visual:\n  alpha3: 0.7\n  loss: cauchy\nlidar:\n  root_voxel_sizes: [3, 1.5]\n"
+  std::ofstream(dir / "some.yaml") << "visual:\n  alpha3: 0.7\n  loss: cauchy\n  solver: ceres\nlidar:\n  root_voxel_sizes: [3, 1.5]\n"
                                     << "evaluation:\n  render: splat\n";
   ApplyConfigFile(dir / "some.yaml", &o);
   EXPECT_EQ(o.visual.alpha3, 0.7);
   EXPECT_EQ(o.visual.loss, LossFunctionType::kCauchy);
+  EXPECT_EQ(o.visual.solver, VisualSolverType::kCeres);
   EXPECT_EQ(o.evaluation.render.mode, RenderMode::kSplat);
   for (const auto& [yaml, message] :
        {std::pair<std::string, std::string>{"visual:\n  loss: tukey\n", "expected huber, cauchy or none, got 'tukey'"},
+        {"visual:\n  solver: dense\n", "expected direct or ceres, got 'dense'"},
         {"evaluation:\n  render: point\n", "expected points or splat, got 'point'"}}) {
     std::ofstream(dir / "bad.yaml") << yaml;
     try {

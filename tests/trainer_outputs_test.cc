@@ -1,4 +1,4 @@
-// What 3DGS / nerfstudio read from `lvba run`'s folder (issue 17): images/ links (or undistorted
+// What 3DGS / nerfstudio read from `lvba run`'s folder: images/ links (or undistorted
 // copies for a distorted camera), LiDAR depth PNGs that agree with the scene points, and a
 // transforms.json whose matrices are the model's poses in nerfstudio's axis convention.
 

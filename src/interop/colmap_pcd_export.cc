@@ -147,6 +147,10 @@ ColmapPcdExportSummary ExportColmapPcd(const Dataset& d, const std::vector<Rigid
   {
     AtomicFile file(out.path() + "/mapper_options.txt", false);
     std::ostream& s = file.stream();
+    // The init pose goes to the mapper's init_image_id1 (src/sfm/incremental_mapper.cc,
+    // RegisterInitialImagePairByDepthProj), and with only init_image_id2 given FindInitialImagePair
+    // makes that image its id1: both ids, so that it is image 1 (the first name, our first frame).
+    s << "--Mapper.init_image_id1 1\n--Mapper.init_image_id2 2\n";
     s << std::setprecision(10) << "--Mapper.init_image_x " << summary.init_position.x() << "\n--Mapper.init_image_y "
       << summary.init_position.y() << "\n--Mapper.init_image_z " << summary.init_position.z()
       << "\n--Mapper.init_image_roll " << summary.init_rotation.roll * 180 / M_PI << "\n--Mapper.init_image_pitch "

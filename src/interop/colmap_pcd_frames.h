@@ -1,6 +1,6 @@
 #pragma once
 // The frames Colmap-PCD (a COLMAP 3.8 fork that registers images against a LiDAR map) works in,
-// and how ours map onto them. Measured on Colmap-PCD 9cd7d9b (docs/evaluation.md, "Colmap-PCD"):
+// and how ours map onto them. Measured on Colmap-PCD 9cd7d9b (docs/interop.md):
 //   map frame       its LiDAR map (map.ply) and init pose: x front, y left, z up. We use our world
 //                   frame turned so: z along the mean camera up direction, x along the first
 //                   camera's view projected level (map_from_world, a rotation only).

@@ -1,7 +1,7 @@
 #pragma once
 // Merging the runs of a chunk plan (chunk_plan.h) into one result for the whole recording.
 //
-// Rules (docs/usage.md, "Long recordings"):
+// Rules (docs/long_recordings.md):
 //   - Gauge: chunk 0 stays in the input world frame (its LiDAR BA holds its first scan). Every
 //     later chunk is moved onto the merged result by one rigid transform, the average over the
 //     overlap frames of merged_world_from_cam * (chunk_world_from_cam)^-1 (rotations averaged as

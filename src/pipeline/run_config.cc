@@ -129,6 +129,10 @@ struct Setter {
     const std::string name = Scalar<std::string>(path, key, node, "huber, cauchy or none");
     if (!LossFunctionTypeFromName(name, v)) Fail(path, node, key + ": expected huber, cauchy or none, got '" + name + "'");
   }
+  void operator()(VisualSolverType* v) const {
+    const std::string name = Scalar<std::string>(path, key, node, "direct or ceres");
+    if (!VisualSolverTypeFromName(name, v)) Fail(path, node, key + ": expected direct or ceres, got '" + name + "'");
+  }
   void operator()(RenderMode* v) const {
     const std::string name = Scalar<std::string>(path, key, node, "points or splat");
     if (!RenderModeFromName(name, v)) Fail(path, node, key + ": expected points or splat, got '" + name + "'");
@@ -163,6 +167,7 @@ struct Printer {
   void operator()(bool* v) const { s << (*v ? "true" : "false"); }
   void operator()(std::string* v) const { s << *v; }
   void operator()(LossFunctionType* v) const { s << LossFunctionTypeName(*v); }
+  void operator()(VisualSolverType* v) const { s << VisualSolverTypeName(*v); }
   void operator()(RenderMode* v) const { s << RenderModeName(*v); }
   void operator()(std::vector<double>* v) const {
     s << "[";

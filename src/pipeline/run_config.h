@@ -15,7 +15,8 @@ namespace lvba {
 struct ConfigKey {
   std::string key;   // "section.name"
   std::string help;  // meaning and unit
-  std::variant<double*, int*, bool*, std::string*, std::vector<double>*, LossFunctionType*, RenderMode*> value;
+  std::variant<double*, int*, bool*, std::string*, std::vector<double>*, LossFunctionType*, VisualSolverType*, RenderMode*>
+      value;
 };
 
 // The keys of `options`, pointing into it (so the list reads and writes that struct).

@@ -9,6 +9,7 @@
 #include <memory>
 #include <numeric>
 #include <omp.h>
+#include <stdexcept>
 
 #include "util/progress.h"
 #include "visual/direct_solver.h"
@@ -150,11 +151,57 @@ class DirectBackend {
   DirectProblem problem_;
 };
 
+// Each point's error: the RMS over its patch's pixels, channels and targets of the radiance
+// difference I_t / eps_t - C / eps_r at the solution, in 8-bit levels (where COLMAP puts the mean
+// reprojection error in pixels). The cost's residual is that difference times w / sigma. Blocks
+// removed as outliers are judged too (their cost was deleted with them: `make_cost` rebuilds it).
+template <typename Pair, typename Block, typename MakeCost>
+void SetPointErrors(const std::vector<Pair>& pairs, const std::vector<Block>& blocks, const MakeCost& make_cost,
+                    double sigma, const std::vector<std::array<double, 7>>& poses, const std::vector<double>& exposures,
+                    Reconstruction* rec) {
+  std::vector<double> squares(blocks.size(), 0.0);
+  std::vector<size_t> counts(blocks.size(), 0);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (long b = 0; b < static_cast<long>(blocks.size()); ++b) {
+    const Pair& p = pairs[b];
+    std::unique_ptr<PhotometricCost> removed;
+    const PhotometricCost* cost = blocks[b].cost;
+    if (cost == nullptr) removed.reset(make_cost(p, sigma)), cost = removed.get();
+    const double* parameters[] = {poses[p.ref].data(), poses[p.target].data(), &exposures[p.ref], &exposures[p.target]};
+    std::vector<double> residuals(cost->num_residuals());
+    if (!cost->Evaluate(parameters, residuals.data(), nullptr)) continue;
+    const double w = 1.0 / std::sqrt(1.0 / (exposures[p.ref] * exposures[p.ref]) +
+                                      1.0 / (exposures[p.target] * exposures[p.target]));
+    for (double r : residuals) squares[b] += (r / w) * (r / w);
+    counts[b] = residuals.size();
+  }
+  std::map<point3D_t, std::pair<double, size_t>> point_squares;
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    auto& [sum, count] = point_squares[pairs[b].point];
+    sum += squares[b], count += counts[b];
+  }
+  for (const auto& [pid, sum_count] : point_squares) {
+    if (sum_count.second > 0) rec->GetPoint3D(pid).error = sigma * std::sqrt(sum_count.first / double(sum_count.second));
+  }
+}
+
 }  // namespace
 
+std::string VisualBAConfig::Check(const Reconstruction& reconstruction) const {
+  if (frames == nullptr) return "config.frames is not set";
+  for (const auto& [id, image] : reconstruction.Images()) {
+    if (id >= frames->pyramids.size()) return "image " + std::to_string(id) + " has no pyramid in config.frames";
+    if (id >= priors.size()) return "image " + std::to_string(id) + " has no prior in config.priors";
+    if (level < 0 || level >= frames->pyramids[id].NumLevels()) return "config.level " + std::to_string(level) + " is not a pyramid level";
+  }
+  return "";
+}
+
 template <typename Backend>
-AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, int level, const std::vector<Rigid3d>& priors,
-                                                    Reconstruction* rec, Rigid3d* prior_correction) const {
+AdjusterReport PhotometricBundleAdjuster::SolveWith(Reconstruction* rec) const {
+  const VisualFrames& frames = *config_.frames;
+  const int level = config_.level;
+  const std::vector<Rigid3d>& priors = config_.priors;
   AdjusterReport report;
   const size_t n = rec->Images().size();
   std::vector<std::array<double, 7>> poses(n);
@@ -224,7 +271,8 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
   report.blocks_per_image.assign(n, 0);
   for (const Block& b : blocks) ++report.blocks_per_image[b.ref], ++report.blocks_per_image[b.target];
   std::array<double, 7> correction;
-  PoseToBlock(*prior_correction, correction.data());
+  PoseToBlock(config_.prior_correction, correction.data());
+  report.prior_correction = config_.prior_correction;
   std::vector<image_t> free;  // config.images is ordered by id, i.e. by time
   for (image_t id : config_.images) {
     if (!problem.Has(poses[id].data())) continue;
@@ -264,35 +312,8 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
     const Eigen::MatrixXd covariance = problem.TangentCovariance(correction.data());
     if (covariance.rows() == 6) report.correction_covariance = covariance;
   }
-  // Each point's error: the RMS over its patch's pixels, channels and targets of the radiance
-  // difference I_t / eps_t - C / eps_r at the solution, in 8-bit levels (where COLMAP puts the mean
-  // reprojection error in pixels). The cost's residual is that difference times w / sigma.
-  std::vector<double> squares(blocks.size(), 0.0);
-  std::vector<size_t> counts(blocks.size(), 0);
-#pragma omp parallel for schedule(dynamic, 64)
-  for (long b = 0; b < static_cast<long>(blocks.size()); ++b) {
-    const Pair& p = pairs[b];
-    // An outlier block removed from the problem is judged too (Ceres deleted its cost).
-    std::unique_ptr<PhotometricCost> removed;
-    const PhotometricCost* cost = blocks[b].cost;
-    if (cost == nullptr) removed.reset(make_cost(p, report.noise.sigma)), cost = removed.get();
-    const double* parameters[] = {poses[p.ref].data(), poses[p.target].data(), &exposures[p.ref], &exposures[p.target]};
-    std::vector<double> residuals(cost->num_residuals());
-    if (!cost->Evaluate(parameters, residuals.data(), nullptr)) continue;
-    const double w = 1.0 / std::sqrt(1.0 / (exposures[p.ref] * exposures[p.ref]) +
-                                      1.0 / (exposures[p.target] * exposures[p.target]));
-    for (double r : residuals) squares[b] += (r / w) * (r / w);
-    counts[b] = residuals.size();
-  }
-  std::map<point3D_t, std::pair<double, size_t>> point_squares;
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    auto& [sum, count] = point_squares[pairs[b].point];
-    sum += squares[b], count += counts[b];
-  }
-  for (const auto& [pid, sum_count] : point_squares) {
-    if (sum_count.second > 0) rec->GetPoint3D(pid).error = report.noise.sigma * std::sqrt(sum_count.first / double(sum_count.second));
-  }
-  *prior_correction = BlockToPose(correction.data());
+  SetPointErrors(pairs, blocks, make_cost, report.noise.sigma, poses, exposures, rec);
+  report.prior_correction = BlockToPose(correction.data());
   for (image_t id : config_.images) {
     Image& image = rec->GetImage(id);
     image.cam_from_world = BlockToPose(poses[id].data());
@@ -301,10 +322,12 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(const VisualFrames& frames, 
   return report;
 }
 
-AdjusterReport PhotometricBundleAdjuster::Solve(const VisualFrames& frames, int level, const std::vector<Rigid3d>& priors,
-                                                Reconstruction* rec, Rigid3d* prior_correction) const {
-  if (options_.solver == "ceres") return SolveWith<CeresBackend>(frames, level, priors, rec, prior_correction);
-  return SolveWith<DirectBackend>(frames, level, priors, rec, prior_correction);
+AdjusterReport PhotometricBundleAdjuster::Solve(Reconstruction* rec) const {
+  for (const std::string& problem : {options_.Check(), config_.Check(*rec)}) {
+    if (!problem.empty()) throw std::invalid_argument("PhotometricBundleAdjuster: " + problem);
+  }
+  if (options_.solver == VisualSolverType::kCeres) return SolveWith<CeresBackend>(rec);
+  return SolveWith<DirectBackend>(rec);
 }
 
 Reconstruction ScenePointsToReconstruction(const std::vector<ScenePoint>& points, const Camera& camera,
@@ -344,6 +367,11 @@ Reconstruction ScenePointsToReconstruction(const std::vector<ScenePoint>& points
 
 VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d>& initial,
                            const std::vector<Rigid3d>& priors, const VisualBAOptions& options) {
+  const std::string problem = options.Check();
+  if (!problem.empty()) throw std::invalid_argument("RunVisualBA: " + problem);
+  if (priors.size() != initial.size() || (!frames.pyramids.empty() && frames.pyramids.size() != initial.size())) {
+    throw std::invalid_argument("RunVisualBA: one prior and one image pyramid per initial pose");
+  }
   VisualBAResult result;
   const size_t n = initial.size();
   result.cam_from_world = initial;
@@ -355,10 +383,8 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
     config.images.insert(static_cast<image_t>(i));
     if (!options.estimate_exposure || i == 0) config.constant_exposures.insert(static_cast<image_t>(i));
   }
-  const PhotometricBundleAdjuster adjuster(options, config);
-  VisualBAConfig last_config = config;
-  last_config.correction_covariance = true;
-  const PhotometricBundleAdjuster last_adjuster(options, last_config);
+  config.frames = &frames;
+  config.priors = priors;
   const int top = std::min(options.pyramid_levels, frames.pyramids.empty() ? 1 : frames.pyramids[0].NumLevels()) - 1;
   Progress progress("visual ba: level x outer iteration", size_t(top + 1) * options.outer_iterations);
   bool first = true;
@@ -366,9 +392,11 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
     for (int outer = 0; outer < options.outer_iterations; ++outer) {
       const std::vector<ScenePoint> points = GenerateScenePoints(frames, result.cam_from_world, level, options);
       Reconstruction rec = ScenePointsToReconstruction(points, *frames.camera, result.cam_from_world, result.exposures, names);
-      const bool last = level == 0 && outer + 1 == options.outer_iterations;
-      const AdjusterReport report =
-          (last ? last_adjuster : adjuster).Solve(frames, level, priors, &rec, &result.prior_correction);
+      config.level = level;
+      config.prior_correction = result.prior_correction;
+      config.correction_covariance = level == 0 && outer + 1 == options.outer_iterations;  // the last solve
+      const AdjusterReport report = PhotometricBundleAdjuster(options, config).Solve(&rec);
+      result.prior_correction = report.prior_correction;
       if (first) result.initial_cost = report.initial_cost, first = false;
       result.final_cost = report.final_cost;
       result.noise = report.noise;

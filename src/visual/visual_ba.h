@@ -35,6 +35,17 @@ struct VisualBAConfig {
   std::set<image_t> constant_exposures;
   // Also compute D's covariance after the solve (one more factorisation: the last solve only).
   bool correction_covariance = false;
+  // What the problem is built from besides the reconstruction (COLMAP keeps its observations in
+  // the reconstruction; ours are image pyramids): the frames and the pyramid level solved, each
+  // image's LiDAR prior (cam_from_world, indexed by image id) and the correction D they start from
+  // (pose_prior.h). The report returns D at the solution.
+  const VisualFrames* frames = nullptr;
+  int level = 0;
+  std::vector<Rigid3d> priors;
+  Rigid3d prior_correction;
+
+  // Empty when the config can build a problem over `reconstruction`, else what is missing.
+  std::string Check(const Reconstruction& reconstruction) const;
 };
 
 struct AdjusterReport {
@@ -46,21 +57,21 @@ struct AdjusterReport {
   // Of D's tangent (rotation rad, translation m; pose_manifold.h) at the solution, when D was
   // estimated and the config asked for it: the data's evidence for the common correction.
   std::optional<Eigen::Matrix<double, 6, 6>> correction_covariance;
+  Rigid3d prior_correction;  // D at the solution
 };
 
 class PhotometricBundleAdjuster {
  public:
   PhotometricBundleAdjuster(const VisualBAOptions& options, const VisualBAConfig& config)
       : options_(options), config_(config) {}
-  // Images are ids 0..n-1 matching frames.pyramids. `priors` are cam_from_world per image;
-  // `prior_correction` (in/out) the shared correction D of pose_prior.h.
-  AdjusterReport Solve(const VisualFrames& frames, int level, const std::vector<Rigid3d>& priors,
-                       Reconstruction* reconstruction, Rigid3d* prior_correction) const;
+  // Images are ids 0..n-1 matching config.frames' pyramids. Writes the solved poses, exposures
+  // and point errors into the reconstruction. Throws std::invalid_argument when options or
+  // config do not hold (their Check()).
+  AdjusterReport Solve(Reconstruction* reconstruction) const;
 
  private:
   template <typename Backend>
-  AdjusterReport SolveWith(const VisualFrames& frames, int level, const std::vector<Rigid3d>& priors,
-                           Reconstruction* reconstruction, Rigid3d* prior_correction) const;
+  AdjusterReport SolveWith(Reconstruction* reconstruction) const;
 
   VisualBAOptions options_;
   VisualBAConfig config_;
@@ -91,7 +102,8 @@ struct VisualBAResult {
   std::vector<std::string> warnings;
 };
 
-// `initial` and `priors`: cam_from_world per frame. Exposures start at 1.
+// `initial` and `priors`: cam_from_world per frame. Exposures start at 1. Throws
+// std::invalid_argument when the options do not pass Check() or the sizes differ.
 VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d>& initial,
                            const std::vector<Rigid3d>& priors, const VisualBAOptions& options);
 

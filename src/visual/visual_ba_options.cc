@@ -22,6 +22,14 @@ std::string LossFunctionTypeName(LossFunctionType type) {
   return "none";
 }
 
+bool VisualSolverTypeFromName(const std::string& name, VisualSolverType* type) {
+  if (name == "direct") return *type = VisualSolverType::kDirect, true;
+  if (name == "ceres") return *type = VisualSolverType::kCeres, true;
+  return false;
+}
+
+std::string VisualSolverTypeName(VisualSolverType type) { return type == VisualSolverType::kCeres ? "ceres" : "direct"; }
+
 ceres::LossFunction* VisualBAOptions::CreateLossFunction(int residuals, double spread_in_sigmas) const {
   // The scale is per residual; a patch block's squared norm adds `residuals` of them.
   const double s = loss_scale * spread_in_sigmas * std::sqrt(double(residuals));
@@ -37,7 +45,6 @@ std::string VisualBAOptions::Check() const {
   if (pyramid_levels < 1 || pyramid_levels > 6) return "pyramid_levels must be in [1, 6]";
   if (outer_iterations < 1 || max_lm_iterations < 1) return "outer_iterations and max_lm_iterations must be >= 1";
   if (!(function_tolerance >= 0)) return "function_tolerance must be >= 0";
-  if (solver != "direct" && solver != "ceres") return "solver must be direct or ceres";
   if (patch_size < 3 || patch_size % 2 == 0) return "patch_size must be odd and >= 3";
   if (grid_cell < 2) return "grid_cell must be >= 2";
   if (window < 1) return "window must be >= 1";

@@ -10,6 +10,12 @@ class LossFunction;
 namespace lvba {
 
 enum class LossFunctionType { kTrivial, kHuber, kCauchy };
+// kDirect: LM on normal equations summed per image pair, no stored Jacobian
+// (visual/direct_solver.h); kCeres: the same problem in Ceres (sparse normal Cholesky).
+enum class VisualSolverType { kDirect, kCeres };
+// "direct", "ceres" (the config's names); false for any other name.
+bool VisualSolverTypeFromName(const std::string& name, VisualSolverType* type);
+std::string VisualSolverTypeName(VisualSolverType type);
 // "none", "huber", "cauchy" (the config's names); false for any other name.
 bool LossFunctionTypeFromName(const std::string& name, LossFunctionType* type);
 std::string LossFunctionTypeName(LossFunctionType type);
@@ -23,10 +29,8 @@ struct VisualBAOptions {
   // on a simulated street (seed 5) 1e-5 leaves the median rotation error at 0.105 deg, 1e-6 at
   // 0.097 deg (BENCHMARKS.md).
   double function_tolerance = 1e-6;
-  // "direct": LM on normal equations summed per image pair, no stored Jacobian
-  // (visual/direct_solver.h); "ceres": the same problem in Ceres (sparse normal Cholesky). Both
-  // reach the same optimum; direct is several times faster and smaller.
-  std::string solver = "direct";
+  // Both reach the same optimum; direct is several times faster and smaller.
+  VisualSolverType solver = VisualSolverType::kDirect;
   // Gaussian blur (pixels of each level) of the pyramid images: without it bilinear interpolation
   // of sharp texture biases sub-pixel alignment (measured: ~1 px at full resolution).
   double image_blur_sigma = 1.0;
