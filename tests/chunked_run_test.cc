@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <thread>
 
 #include "colmap_io/model_io.h"
 #include "pipeline/chunk_plan.h"
@@ -192,6 +193,61 @@ TEST_F(ChunkedRun, GnuParallelAndSlurmTasksGiveTheSameResult) {
                                      plan + " " + (*dir_ / "slurm/merged"));
   ASSERT_EQ(m.exit_code, 0) << m.output;
   EXPECT_EQ(Slurp(*dir_ / "slurm/merged/poses/camera_poses.txt"), expected);
+}
+
+// A chunked run killed (SIGKILL, the whole process group) once its first chunk is done: the next
+// run into the same OUT keeps the finished chunks and gives the uninterrupted run's result; other
+// options or a changed input run every chunk again.
+TEST_F(ChunkedRun, AKilledRunResumesWithItsFinishedChunks) {
+  ASSERT_EQ(Chunked().exit_code, 0) << Chunked().output;
+  const std::string expected = Slurp(*dir_ / "chunked/poses/camera_poses.txt");
+  const std::string args = " --dataset " + Sim() + " --no-keyframes --quiet --threads 2 --chunk 10 --overlap 4 --jobs 2";
+  const std::string out = *dir_ / "killed";
+  // In a session of its own, whose id (the shell's pid, exec'd into lvba) names the group to kill.
+  const auto started = testing::RunCommand("setsid sh -c 'echo $$ > " + out + ".pgid; exec " + kLvba + " run" + args +
+                                           " --out " + out + "' > " + out + ".log 2>&1 < /dev/null &");
+  ASSERT_EQ(started.exit_code, 0) << started.output;
+  std::string group;
+  for (int i = 0; i < 100 && group.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::ifstream(out + ".pgid") >> group;
+  }
+  ASSERT_FALSE(group.empty());
+  bool first_done = false;
+  for (int i = 0; i < 1200 && !first_done; ++i) {
+    first_done = fs::exists(out + ".chunks/run_000.done");
+    if (!first_done) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  testing::RunCommand("kill -9 -" + group);  // the whole group: the run and its chunk jobs
+  for (int i = 0; i < 100 && testing::RunCommand("kill -0 " + group + " 2> /dev/null").exit_code == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(first_done) << Slurp(out + ".log");
+  ASSERT_FALSE(fs::exists(out + "/report.json")) << "the run finished before it was killed";
+  for (const char* copy : {"_options", "_inputs"}) fs::copy(out + ".chunks", out + copy + ".chunks", fs::copy_options::recursive);
+
+  const auto resumed = testing::RunCommand(kLvba + " run" + args + " --out " + out);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_GE(Report("killed")["chunks_kept"].get<int>(), 1);
+  EXPECT_EQ(Slurp(out + "/poses/camera_poses.txt"), expected);
+  EXPECT_FALSE(fs::exists(out + ".chunks"));  // moved into OUT/chunks
+  EXPECT_TRUE(fs::exists(out + "/chunks/run_000/report.json"));
+
+  // Other options: nothing is kept.
+  const auto other = testing::RunCommand(kLvba + " run" + args + " --no-global-points --out " + out + "_options");
+  ASSERT_EQ(other.exit_code, 0) << other.output;
+  EXPECT_EQ(Report("killed_options")["chunks_kept"].get<int>(), 0);
+  // A changed input (one image rewritten): nothing is kept either.
+  const std::string image = Sim() + "/camera/images/000003.png";
+  fs::last_write_time(image, fs::last_write_time(image) + std::chrono::seconds(5));
+  const auto touched = testing::RunCommand(kLvba + " run" + args + " --out " + out + "_inputs");
+  ASSERT_EQ(touched.exit_code, 0) << touched.output;
+  EXPECT_EQ(Report("killed_inputs")["chunks_kept"].get<int>(), 0);
+  // --restart runs all again on purpose.
+  fs::copy(out + "/chunks", out + "_restart.chunks", fs::copy_options::recursive);
+  const auto restarted = testing::RunCommand(kLvba + " run" + args + " --restart --out " + out + "_restart");
+  ASSERT_EQ(restarted.exit_code, 0) << restarted.output;
+  EXPECT_EQ(Report("killed_restart")["chunks_kept"].get<int>(), 0);
 }
 
 TEST_F(ChunkedRun, AFailingChunkIsNamedAndNothingIsWritten) {

@@ -193,6 +193,8 @@ void AddRun(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--jobs", opt->chunked.jobs, "chunk processes at a time (threads are shared out among them)")
       ->capture_default_str();
+  cmd->add_flag("--restart", opt->chunked.restart,
+                "with --chunk: run every chunk again, even those a killed run into OUT finished (OUT.chunks/)");
   cmd->callback([opt] {
     const RunOptions options = OptionsFrom(opt->switches);
     Dataset dataset = LoadFromArgs(&opt->data);

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -12,6 +14,7 @@
 #include "util/atomic_directory.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/output_folder.h"
 #include "util/peak_memory.h"
 #include "util/process_pool.h"
 #include "util/progress.h"
@@ -58,10 +61,85 @@ void AddChunkReport(const std::string& run_dir, size_t k, RunResult* result) {
   }
 }
 
+// What a chunk's result depends on besides its options: every frame of the dataset (files with
+// their size and time, poses) and the rig. A changed input invalidates every kept chunk.
+std::string DatasetListing(const Dataset& d) {
+  std::ostringstream s;
+  s << std::setprecision(17) << d.root << " " << d.format << "\n" << d.rig.camera.width << " " << d.rig.camera.height;
+  for (double p : d.rig.camera.params) s << " " << p;
+  const auto pose = [&](const Rigid3d& r) {
+    s << " " << r.rotation.w() << " " << r.rotation.x() << " " << r.rotation.y() << " " << r.rotation.z() << " "
+      << r.translation.transpose();
+  };
+  pose(d.rig.lidar_from_cam);
+  s << " " << d.rig.time_offset << "\n";
+  const auto file = [&](const std::string& path) {
+    std::error_code ec;
+    s << " " << path << " " << fs::file_size(path, ec) << " " << fs::last_write_time(path, ec).time_since_epoch().count();
+  };
+  for (const CameraFrame& f : d.camera_frames) {
+    s << f.name << " " << f.timestamp;
+    file(f.image_path);
+    pose(f.world_from_cam);
+    s << "\n";
+  }
+  for (const LidarFrame& f : d.lidar_frames) {
+    s << f.timestamp << " " << f.keyframe;
+    file(f.scan_path);
+    pose(f.world_from_lidar);
+    s << "\n";
+  }
+  return s.str();
+}
+
+std::string Fnv1aHex(const std::string& text) {
+  uint64_t hash = 1469598103934665603ULL;
+  for (unsigned char c : text) hash = (hash ^ c) * 1099511628211ULL;
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
+}
+
+// The key a finished chunk is marked with: the listing, its frames, its run's arguments (with
+// --threads: results are deterministic per thread count), the lvba executable (its size and time:
+// a rebuilt lvba may solve differently) and the content of every file the arguments name (a config).
+std::string ChunkKey(const std::string& listing, const Dataset& d, const Chunk& chunk, const std::vector<std::string>& argv,
+                     const std::vector<std::string>& child_args) {
+  std::ostringstream s;
+  std::error_code ec;
+  s << "lvba " << argv[0] << " " << fs::file_size(argv[0], ec) << " "
+    << fs::last_write_time(argv[0], ec).time_since_epoch().count() << "\n"
+    << listing << "frames";
+  for (size_t i = chunk.first; i < chunk.last; ++i) s << " " << d.camera_frames[i].name;
+  s << "\nargs";
+  for (size_t i = 1; i < argv.size(); ++i) s << " " << argv[i];
+  for (const std::string& a : child_args) {
+    if (fs::is_regular_file(a, ec)) {
+      std::ifstream f(a, std::ios::binary);
+      s << "\nfile " << a << "\n" << f.rdbuf();
+    }
+  }
+  return Fnv1aHex(s.str());
+}
+
+bool ChunkIsDone(const std::string& run_dir, const std::string& key) {
+  std::ifstream f(run_dir + ".done");
+  std::string line;
+  return f && std::getline(f, line) && line == key && fs::is_regular_file(run_dir + "/report.json");
+}
+
+void MarkChunkDone(const std::string& run_dir, const std::string& key) {
+  AtomicFile file(run_dir + ".done", false);
+  file.stream() << key << "\n";
+  file.Commit();
+}
+
 // Merge, evaluate, write the outputs of the whole recording into `out` and commit it.
+// `chunks_dir`, when given, becomes OUT/chunks just before the commit.
 void MergeAndWrite(const Dataset& d, const RunOptions& options, const ChunkPlan& plan,
                    const std::vector<std::string>& run_dirs, AtomicDirectory* out, const std::string& out_dir,
-                   const std::string& inputs_json, RunLog* log, RunResult* result) {
+                   const std::string& inputs_json, RunLog* log, RunResult* result, const std::string& chunks_dir = "",
+                   size_t chunks_kept = 0) {
   MergedChunks merged;
   {
     StageClock clock("merge chunks", &result->timings, log);
@@ -120,6 +198,7 @@ void MergeAndWrite(const Dataset& d, const RunOptions& options, const ChunkPlan&
                       {"points3D", m.points3D}});
   }
   report["chunks"] = chunks;
+  report["chunks_kept"] = chunks_kept;  // finished chunks of a killed run that were not run again
   {
     AtomicFile file(out->path() + "/report.json", false);
     file.stream() << report.dump(2) << "\n";
@@ -128,6 +207,11 @@ void MergeAndWrite(const Dataset& d, const RunOptions& options, const ChunkPlan&
   WriteHtmlReport(out->path() + "/report.html", *result, d.root + " (" + d.format + ", " +
                   std::to_string(plan.chunks.size()) + " chunks)", {});
   log->WriteTo(out->path() + "/lvba.log");
+  if (!chunks_dir.empty()) {
+    std::error_code ec;
+    fs::rename(chunks_dir, out->path() + "/chunks", ec);
+    if (ec) throw IoError(chunks_dir + ": cannot move the chunk runs into " + out_dir + " (" + ec.message() + ")");
+  }
   out->Commit();
 }
 
@@ -150,7 +234,14 @@ RunResult RunChunkedPipeline(const Dataset& d, const RunOptions& options, const 
   RunLog log(Progress::IsQuiet());
   RunResult result;
   const ChunkPlan plan = PlanChunks(d, chunked.plan);
-  const std::string chunks_dir = out.path() + "/chunks";
+  // The chunk runs outlive a killed run beside OUT (chunked_run.h), in a folder only lvba writes.
+  const std::string chunks_dir = fs::path(out_dir).lexically_normal().string() + ".chunks";
+  CheckOutputFolder(chunks_dir, {"run-chunks", overwrite, DatasetInputPaths(d)});
+  std::error_code ec;
+  if (chunked.restart) fs::remove_all(chunks_dir, ec);
+  fs::create_directories(chunks_dir, ec);
+  if (ec) throw IoError(chunks_dir + ": cannot create the chunk runs' folder (" + ec.message() + ")");
+  WriteOutputMarker(chunks_dir, "run-chunks");
   WriteChunkPlan(chunks_dir, plan);
   log.Info("chunks: " + std::to_string(plan.chunks.size()) + " of up to " + std::to_string(chunked.plan.chunk_frames) +
            " frames (overlap " + std::to_string(plan.overlap_frames) + ") over " +
@@ -158,8 +249,11 @@ RunResult RunChunkedPipeline(const Dataset& d, const RunOptions& options, const 
   for (const std::string& w : d.warnings) log.Warn(w), result.warnings.push_back(w);
 
   const std::string self = SelfExecutable();
+  const std::string listing = DatasetListing(d);
   std::vector<ChildCommand> commands;
-  std::vector<std::string> run_dirs;
+  std::vector<std::string> run_dirs, keys;
+  std::vector<size_t> to_run;  // chunk indices, in order
+  size_t kept = 0;
   for (size_t k = 0; k < plan.chunks.size(); ++k) {
     run_dirs.push_back(ChunkRunDir(chunks_dir, k));
     ChildCommand c;
@@ -169,26 +263,54 @@ RunResult RunChunkedPipeline(const Dataset& d, const RunOptions& options, const 
               "--out", run_dirs.back()};
     c.argv.insert(c.argv.end(), chunked.child_args.begin(), chunked.child_args.end());
     c.log_path = run_dirs.back() + ".log";
+    keys.push_back(ChunkKey(listing, d, plan.chunks[k], c.argv, chunked.child_args));
+    if (ChunkIsDone(run_dirs.back(), keys.back())) {
+      ++kept;
+      continue;
+    }
+    fs::remove(run_dirs.back() + ".done", ec);
+    to_run.push_back(k);
     commands.push_back(std::move(c));
+  }
+  if (kept > 0) {
+    log.Info("chunks: " + std::to_string(kept) + " of " + std::to_string(plan.chunks.size()) + " kept from " + chunks_dir +
+             " (complete, same dataset and options); running the other " + std::to_string(to_run.size()));
   }
   std::vector<int> codes;
   {
     StageClock clock("chunk jobs", &result.timings, &log);
-    Progress progress("chunks: runs", plan.chunks.size());
+    Progress progress("chunks: runs", commands.size());
+    struct Done {
+      Progress* progress;
+      const std::vector<size_t>* to_run;
+      const std::vector<std::string>* run_dirs;
+      const std::vector<std::string>* keys;
+    } done{&progress, &to_run, &run_dirs, &keys};
+    // Each chunk's marker is written as soon as it finishes, so a kill keeps it.
     codes = RunProcesses(
-        commands, chunked.jobs, [](size_t, int, void* p) { static_cast<Progress*>(p)->Tick(); }, &progress);
+        commands, chunked.jobs,
+        [](size_t i, int code, void* p) {
+          const Done& d = *static_cast<Done*>(p);
+          d.progress->Tick();
+          const size_t k = (*d.to_run)[i];
+          if (code == 0 || code == kExitDegraded) MarkChunkDone((*d.run_dirs)[k], (*d.keys)[k]);
+        },
+        &done);
   }
-  for (size_t k = 0; k < codes.size(); ++k) {
-    if (codes[k] != 0 && codes[k] != kExitDegraded) {
+  for (size_t i = 0; i < codes.size(); ++i) {
+    const size_t k = to_run[i];
+    if (codes[i] != 0 && codes[i] != kExitDegraded) {
       throw Error("chunk " + std::to_string(k) + " (frames " + std::to_string(plan.chunks[k].first) + ".." +
-                  std::to_string(plan.chunks[k].last - 1) + ") failed with exit code " + std::to_string(codes[k]) +
-                  "; its log ends:" + LastLines(commands[k].log_path, 3));
+                  std::to_string(plan.chunks[k].last - 1) + ") failed with exit code " + std::to_string(codes[i]) +
+                  "; its log ends:" + LastLines(commands[i].log_path, 3));
     }
+  }
+  for (size_t k = 0; k < plan.chunks.size(); ++k) {
     AddChunkReport(run_dirs[k], k, &result);
     // The chunk's project.ini names the temporary folder it was written in: open the merged one.
-    fs::remove(run_dirs[k] + "/project.ini");
+    fs::remove(run_dirs[k] + "/project.ini", ec);
   }
-  MergeAndWrite(d, options, plan, run_dirs, &out, out_dir, inputs_json, &log, &result);
+  MergeAndWrite(d, options, plan, run_dirs, &out, out_dir, inputs_json, &log, &result, chunks_dir, kept);
   return result;
 }
 

@@ -6,6 +6,11 @@
 // merged scene points and, for the outputs and the evaluation, the voxel map.
 //
 // OUT/chunks/ keeps the plan, each chunk's complete run output (run_NNN/) and log (run_NNN.log).
+// While the run is under way they live in OUT.chunks/ beside OUT, each finished chunk marked by
+// run_NNN.done (written last: the chunk's key, a hash of the dataset's listing, the chunk's frames
+// and every option its run gets). A run that is killed leaves them there, and the next
+// `lvba run --chunk` into the same OUT keeps every chunk whose marker matches its key and runs
+// only the rest; the merged outputs then move OUT.chunks/ into OUT/chunks/.
 // The same steps run on other engines: `lvba chunk-plan`, one `lvba run --images` per chunk
 // (GNU parallel, a Slurm array: scripts/chunks_parallel.sh, scripts/slurm/), `lvba merge-chunks`.
 
@@ -24,6 +29,9 @@ struct ChunkedRunOptions {
   // Extra `lvba run` arguments for every chunk (config, ablation switches, --initial-poses ...).
   std::vector<std::string> child_args;
   int threads_per_job = 1;
+  // Run every chunk again even when OUT.chunks/ (beside OUT) holds its complete output from a
+  // killed run of the same dataset and options (--restart).
+  bool restart = false;
   std::string Check() const;
 };
 
