@@ -11,7 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libsqlite3-dev sqlite3
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
-  colmap xvfb xauth jq parallel
+  colmap xvfb xauth jq parallel slurm-wlm munge
 )
 
 missing=()

@@ -97,3 +97,7 @@ lvba_add_test(kitti_rosbag_tests data kitti_rosbag_test.cc)
 target_compile_definitions(kitti_rosbag_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>"
                            LVBA_WRITE_TEST_BAG="$<TARGET_FILE:lvba_write_test_bag>")
 add_dependencies(kitti_rosbag_tests lvba lvba_write_test_bag)
+# A single-node Slurm cluster of the test's own runs scripts/slurm/ (slurm-wlm and munge).
+lvba_add_test(slurm_tests integration slurm_test.cc)
+target_compile_definitions(slurm_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>" LVBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(slurm_tests lvba)

@@ -5,11 +5,12 @@
 # dataset, the lvba binary and OUT must be on a file system the compute nodes share.
 #
 # Usage: scripts/slurm/submit_chunks.sh DATASET OUT CHUNK OVERLAP [lvba run options for every chunk]
-#   sbatch options (partition, account, time, memory) go in SBATCH_* environment variables or
-#   the #SBATCH lines of the two job scripts.
+#   sbatch options for both jobs go in LVBA_SBATCH_ARGS (e.g. "--partition=batch --account=lab
+#   --cpus-per-task=8 --mem=32G"; they override the #SBATCH lines of the two job scripts), or in
+#   sbatch's own SBATCH_* environment variables (SBATCH_PARTITION, SBATCH_ACCOUNT, ...).
 set -euo pipefail
 if [ $# -lt 4 ]; then
-  sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 dataset=$1 out=$2 chunk=$3 overlap=$4
@@ -20,6 +21,8 @@ plan=$(realpath -m "$out/plan")
 "$lvba" chunk-plan --dataset "$dataset" --chunk "$chunk" --overlap "$overlap" --out "$plan"
 n=$(jq '.chunks | length' "$plan/plan.json")
 export LVBA_BIN=$(realpath "$lvba")
-array=$(sbatch --parsable --array=0-$((n - 1)) "$here/chunk_job.sbatch" "$plan" "$@")
-merge=$(sbatch --parsable --dependency=afterok:"$array" "$here/merge_job.sbatch" "$plan" "$(realpath -m "$out/merged")" "$@")
+read -r -a sbatch_args <<< "${LVBA_SBATCH_ARGS:-}"
+array=$(sbatch --parsable "${sbatch_args[@]}" --array=0-$((n - 1)) "$here/chunk_job.sbatch" "$plan" "$@")
+merge=$(sbatch --parsable "${sbatch_args[@]}" --dependency=afterok:"$array" "$here/merge_job.sbatch" "$plan" \
+  "$(realpath -m "$out/merged")" "$@")
 echo "submitted: chunks array $array ($n tasks), merge $merge -> $out/merged"
