@@ -85,8 +85,7 @@ TEST_F(ColmapPcd, ExportWritesMapCameraAndInitPose) {
   EXPECT_NEAR(summary_.init_rotation.yaw, std::atan2(r(1, 0), r(0, 0)), 1e-9);
   EXPECT_NEAR(summary_.init_rotation.pitch, std::asin(-r(2, 0)), 1e-9);
   EXPECT_NEAR(summary_.init_rotation.roll, std::atan2(r(2, 1), r(2, 2)), 1e-9);
-  // The init pose belongs to image 1, so both init ids are given (with only id2 Colmap-PCD puts it
-  // on image 2).
+  // The init pose belongs to image 1 (the mapper's init_image_id1), both init ids written out.
   std::ifstream options(e + "/mapper_options.txt");
   std::string first, second;
   std::getline(options, first), std::getline(options, second);

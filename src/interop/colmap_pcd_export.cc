@@ -148,8 +148,8 @@ ColmapPcdExportSummary ExportColmapPcd(const Dataset& d, const std::vector<Rigid
     AtomicFile file(out.path() + "/mapper_options.txt", false);
     std::ostream& s = file.stream();
     // The init pose goes to the mapper's init_image_id1 (src/sfm/incremental_mapper.cc,
-    // RegisterInitialImagePairByDepthProj), and with only init_image_id2 given FindInitialImagePair
-    // makes that image its id1: both ids, so that it is image 1 (the first name, our first frame).
+    // RegisterInitialImagePairByDepthProj); Colmap-PCD's default id1 is 1 already, written out so
+    // that the file says which image the pose is for (image 1: the first name, our first frame).
     s << "--Mapper.init_image_id1 1\n--Mapper.init_image_id2 2\n";
     s << std::setprecision(10) << "--Mapper.init_image_x " << summary.init_position.x() << "\n--Mapper.init_image_y "
       << summary.init_position.y() << "\n--Mapper.init_image_z " << summary.init_position.z()
