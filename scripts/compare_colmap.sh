@@ -66,12 +66,9 @@ eval_input_and_lvba "$dataset" "$out" "${extra[@]}"
 total=$(frames_of "$out/eval_input/report.json")
 n_common=$(common_images "$out/common.images" "$out/lvba/sparse/0" "$out/colmap/aligned")
 if [ "$n_common" -gt 0 ] && [ "$n_common" -lt "$total" ]; then
-  common=(--images "$out/common.images")
-  "$lvba" eval --dataset "$dataset" "${extra[@]}" "${common[@]}" --out "$out/eval_input_common" > /dev/null 2>&1
-  "$lvba" eval --dataset "$dataset" "${extra[@]}" "${common[@]}" --model "$out/lvba/sparse/0" \
-    --lidar-poses "$out/lvba/poses/lidar_poses.txt" --out "$out/eval_lvba_common" > /dev/null 2>&1
-  "$lvba" eval --dataset "$dataset" "${extra[@]}" "${common[@]}" --model "$out/colmap/aligned" \
-    --out "$out/eval_colmap_common" > /dev/null 2>&1
+  eval_common "$dataset" "$out" input "${extra[@]}"
+  eval_common "$dataset" "$out" lvba "${extra[@]}" --model "$out/lvba/sparse/0" --lidar-poses "$out/lvba/poses/lidar_poses.txt"
+  eval_common "$dataset" "$out" colmap "${extra[@]}" --model "$out/colmap/aligned"
 fi
 
 {

@@ -12,10 +12,10 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <random>
 #include <thread>
 
+#include "support/read_file.h"
 #include "support/run_command.h"
 #include "support/temp_dir.h"
 
@@ -26,10 +26,7 @@ namespace fs = std::filesystem;
 const std::string kLvba = LVBA_BINARY;
 const std::string kSource = LVBA_SOURCE_DIR;
 
-std::string Slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
+using testing::ReadText;
 
 class SlurmCluster : public ::testing::Test {
  protected:
@@ -84,8 +81,8 @@ class SlurmCluster : public ::testing::Test {
       if (testing::RunCommand(env_ + "sinfo -h -o %T").output.find("idle") != std::string::npos) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    FAIL() << "the test cluster did not come up: " << Slurp(d + "/log/slurmctld.out") << Slurp(d + "/log/slurmd.out")
-           << Slurp(d + "/log/slurmctld.log") << Slurp(d + "/log/slurmd.log");
+    FAIL() << "the test cluster did not come up: " << ReadText(d + "/log/slurmctld.out") << ReadText(d + "/log/slurmd.out")
+           << ReadText(d + "/log/slurmctld.log") << ReadText(d + "/log/slurmd.log");
   }
 
   void TearDown() override {
@@ -126,10 +123,10 @@ TEST_F(SlurmCluster, SubmittedChunksAndMergeGiveTheChunkedRunsResult) {
   const std::string merged = d + "/cluster/merged/report.json";
   for (int i = 0; i < 3000 && !fs::exists(merged); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ASSERT_TRUE(fs::exists(merged)) << "no merged result after 10 minutes; chunk logs:\n"
-                                  << Slurp(d + "/cluster/plan/run_000.log") << Slurp(d + "/cluster/plan/run_002.log")
-                                  << Slurp(d + "/log/slurmctld.log");
-  EXPECT_EQ(Slurp(d + "/cluster/merged/poses/camera_poses.txt"), Slurp(d + "/local/poses/camera_poses.txt"));
-  EXPECT_EQ(Slurp(d + "/cluster/merged/exposures.txt"), Slurp(d + "/local/exposures.txt"));
+                                  << ReadText(d + "/cluster/plan/run_000.log") << ReadText(d + "/cluster/plan/run_002.log")
+                                  << ReadText(d + "/log/slurmctld.log");
+  EXPECT_EQ(ReadText(d + "/cluster/merged/poses/camera_poses.txt"), ReadText(d + "/local/poses/camera_poses.txt"));
+  EXPECT_EQ(ReadText(d + "/cluster/merged/exposures.txt"), ReadText(d + "/local/exposures.txt"));
   // Each chunk ran as an array task of the cluster (its job output names the task).
   size_t task_outputs = 0;
   for (const auto& e : fs::directory_iterator(d)) task_outputs += e.path().filename().string().rfind("lvba-chunk-", 0) == 0;

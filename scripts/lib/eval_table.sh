@@ -36,6 +36,13 @@ eval_input_and_lvba() {
   "$lvba" eval --dataset "$dataset" "$@" --model "$out/lvba/sparse/0" --lidar-poses "$out/lvba/poses/lidar_poses.txt" \
     --out "$out/eval_lvba" > /dev/null 2>&1
 }
+# eval_common DATASET OUT NAME EVAL_ARGS...: `lvba eval` on the frames in OUT/common.images into
+# OUT/eval_NAME_common (EVAL_ARGS: the dataset options, then the method's --model etc.).
+eval_common() {
+  local dataset=$1 out=$2 name=$3
+  shift 3
+  "$lvba" eval --dataset "$dataset" --images "$out/common.images" "$@" --out "$out/eval_${name}_common" > /dev/null 2>&1
+}
 # model_image_names MODEL: the image names of a COLMAP model (.bin or .txt), sorted. In images.txt
 # every image takes two lines (the second, its 2D points, may be empty).
 model_image_names() {
