@@ -235,7 +235,9 @@ RunResult RunChunkedPipeline(const Dataset& d, const RunOptions& options, const 
   RunResult result;
   const ChunkPlan plan = PlanChunks(d, chunked.plan);
   // The chunk runs outlive a killed run beside OUT (chunked_run.h), in a folder only lvba writes.
-  const std::string chunks_dir = fs::path(out_dir).lexically_normal().string() + ".chunks";
+  fs::path out_path = fs::path(out_dir).lexically_normal();
+  if (out_path.filename().empty()) out_path = out_path.parent_path();  // "OUT/" names OUT too
+  const std::string chunks_dir = out_path.string() + ".chunks";
   CheckOutputFolder(chunks_dir, {"run-chunks", overwrite, DatasetInputPaths(d)});
   std::error_code ec;
   if (chunked.restart) fs::remove_all(chunks_dir, ec);
