@@ -28,6 +28,7 @@
 #include "lidar/scan_io.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/hash.h"
 #include "util/progress.h"
 
 namespace lvba {
@@ -116,12 +117,6 @@ std::string StampText(double t) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(6) << t;
   return s.str();
-}
-
-uint64_t Fnv1a(const std::string& text) {
-  uint64_t hash = 1469598103934665603ULL;
-  for (unsigned char c : text) hash = (hash ^ c) * 1099511628211ULL;
-  return hash;
 }
 
 std::string FileStamp(const std::string& path) {
@@ -602,9 +597,7 @@ Dataset ReadRosbag(const std::string& bag_path, const DatasetLoadOptions& option
       << FileStamp(options.image_list) << "\nkeyframes " << options.select_keyframes << " " << options.keyframe_distance
       << " " << options.keyframe_rotation_deg << "\nmax_pose_gap " << ros.max_pose_gap << "\n";
   const std::string cache_root = ros.cache_dir.empty() ? bag_path + ".lvba" : ros.cache_dir;
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(Fnv1a(key.str())));
-  const std::string dir = cache_root + "/" + hex;
+  const std::string dir = cache_root + "/" + Fnv1a64Hex(key.str());
   if (ReadIndex(dir, key.str(), &dataset)) return dataset;
 
   // Unpack into a private folder, then rename it into place: an interrupted or concurrent run never

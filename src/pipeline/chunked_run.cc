@@ -14,6 +14,7 @@
 #include "util/atomic_directory.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/hash.h"
 #include "util/output_folder.h"
 #include "util/peak_memory.h"
 #include "util/process_pool.h"
@@ -92,14 +93,6 @@ std::string DatasetListing(const Dataset& d) {
   return s.str();
 }
 
-std::string Fnv1aHex(const std::string& text) {
-  uint64_t hash = 1469598103934665603ULL;
-  for (unsigned char c : text) hash = (hash ^ c) * 1099511628211ULL;
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(hash));
-  return hex;
-}
-
 // The key a finished chunk is marked with: the listing, its frames, its run's arguments (with
 // --threads: results are deterministic per thread count), the lvba executable (its size and time:
 // a rebuilt lvba may solve differently) and the content of every file the arguments name (a config).
@@ -119,7 +112,7 @@ std::string ChunkKey(const std::string& listing, const Dataset& d, const Chunk& 
       s << "\nfile " << a << "\n" << f.rdbuf();
     }
   }
-  return Fnv1aHex(s.str());
+  return Fnv1a64Hex(s.str());
 }
 
 bool ChunkIsDone(const std::string& run_dir, const std::string& key) {
