@@ -24,7 +24,8 @@ uint64_t VisibilityMap::KeyOf(const Eigen::Vector3d& p) const {
 
 VisibilityMap::VisibilityMap(const std::vector<std::vector<Eigen::Vector3d>>& scans,
                              const std::vector<Rigid3d>& world_from_scan, const std::vector<double>& scan_times,
-                             const std::vector<double>& camera_times, const VisibilityMapOptions& options)
+                             const std::vector<double>& camera_times, const VisibilityMapOptions& options,
+                             const std::vector<uint32_t>& camera_shots)
     : voxel_size_(options.voxel_size) {
   std::vector<std::vector<uint32_t>> cameras_of_scan(scans.size());
   for (size_t j = 0; j < scans.size(); ++j) {
@@ -32,7 +33,8 @@ VisibilityMap::VisibilityMap(const std::vector<std::vector<Eigen::Vector3d>>& sc
     const size_t nearest = NearestInTime(camera_times, scan_times[j], [](double t) { return t; });
     std::set<uint32_t> near = {uint32_t(nearest)};
     for (size_t c = 0; c < camera_times.size(); ++c) {
-      if (std::abs(camera_times[c] - scan_times[j]) <= options.time_window) near.insert(uint32_t(c));
+      const bool same_shot = !camera_shots.empty() && camera_shots[c] == camera_shots[nearest];
+      if (same_shot || std::abs(camera_times[c] - scan_times[j]) <= options.time_window) near.insert(uint32_t(c));
     }
     cameras_of_scan[j].assign(near.begin(), near.end());
   }

@@ -25,9 +25,11 @@ struct VisibilityMapOptions {
 class VisibilityMap {
  public:
   // `scans[j]` in scan j's frame, placed by world_from_scan[j] (after LiDAR BA); times sorted.
+  // `camera_shots[c]`: camera frame c's rig shot (empty: one camera, each frame its own shot);
+  // the nearest frame's whole shot counts as near a scan, so every camera of a rig sees it.
   VisibilityMap(const std::vector<std::vector<Eigen::Vector3d>>& scans, const std::vector<Rigid3d>& world_from_scan,
                 const std::vector<double>& scan_times, const std::vector<double>& camera_times,
-                const VisibilityMapOptions& options);
+                const VisibilityMapOptions& options, const std::vector<uint32_t>& camera_shots = {});
 
   // Sorted camera frame indices that see the voxel of `world_point` (empty if none).
   const std::vector<uint32_t>& CamerasSeeing(const Eigen::Vector3d& world_point) const;

@@ -82,6 +82,7 @@ add_library(lvba_visual
   visual/pose_manifold.cc
   visual/pose_prior.cc
   visual/scene_points.cc
+  visual/tied_pose_cost.cc
   visual/visual_ba.cc
   visual/visual_ba_options.cc
 )

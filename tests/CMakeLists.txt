@@ -45,7 +45,7 @@ lvba_add_test(dataset_tests unit dataset_test.cc kitti_odometry_test.cc fastlivo
 target_link_libraries(dataset_tests PRIVATE opencv_core opencv_imgcodecs opencv_imgproc)
 lvba_add_test(simulator_tests integration simulator_test.cc)
 lvba_add_test(kitti_raw_tests data kitti_raw_test.cc)
-lvba_add_test(kitti_eval_tests data kitti_eval_test.cc kitti_lidar_ba_test.cc kitti_run_test.cc)
+lvba_add_test(kitti_eval_tests data kitti_eval_test.cc kitti_lidar_ba_test.cc kitti_run_test.cc kitti_rig_test.cc)
 target_link_libraries(kitti_eval_tests PRIVATE lvba_pipeline)
 target_compile_definitions(kitti_eval_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>")
 add_dependencies(kitti_eval_tests lvba)
@@ -62,7 +62,8 @@ lvba_add_test(visual_tests unit direct_solver_test.cc photometric_cost_test.cc p
 target_link_libraries(visual_tests PRIVATE GTest::gmock)
 target_link_libraries(visual_tests PRIVATE lvba_visual lvba_pipeline lvba_test_pipeline_support)
 # Whole visual BA runs on simulated streets (tens of seconds each).
-lvba_add_test(visual_ba_tests integration photometric_adjuster_test.cc visual_ba_test.cc visual_rig_error_test.cc visual_loop_test.cc)
+lvba_add_test(visual_ba_tests integration photometric_adjuster_test.cc visual_ba_test.cc visual_rig_error_test.cc visual_loop_test.cc
+              visual_rig_test.cc)
 target_link_libraries(visual_ba_tests PRIVATE lvba_visual lvba_pipeline lvba_test_pipeline_support)
 lvba_add_test(run_tests integration run_test.cc run_faults_test.cc degenerate_scene_test.cc trainer_outputs_test.cc)
 target_link_libraries(run_tests PRIVATE lvba_pipeline)

@@ -67,7 +67,7 @@ TEST_F(ColmapPcd, ExportWritesMapCameraAndInitPose) {
   EXPECT_EQ(model, "OPENCV");
   EXPECT_EQ(k1, 0.0);
   EXPECT_EQ(p2, 0.0);
-  EXPECT_EQ(fx, dataset_.rig.camera.params[0]);
+  EXPECT_EQ(fx, dataset_.rig.cameras[0].camera.params[0]);
   // The map PLY: the header Colmap-PCD reads, then float records.
   std::ifstream ply(e + "/map.ply", std::ios::binary);
   std::string header, line;
@@ -91,8 +91,15 @@ TEST_F(ColmapPcd, ExportWritesMapCameraAndInitPose) {
   std::getline(options, first), std::getline(options, second);
   EXPECT_EQ(first, "--Mapper.init_image_id1 1");
   EXPECT_EQ(second, "--Mapper.init_image_id2 2");
-  // Level map: the cameras' mean up is the map's z.
-  EXPECT_GT((map_from_world_.rotation * -(dataset_.camera_frames[0].world_from_cam.rotation * Eigen::Vector3d::UnitY())).z(), 0.99);
+  // Image 1 at the map origin, all angles zero (Colmap-PCD's pair initialisation assumes it): the
+  // map's x is the first camera's view, z its up (minus the image y axis).
+  EXPECT_LT(summary_.init_position.norm(), 1e-9);
+  EXPECT_LT(std::abs(summary_.init_rotation.roll) + std::abs(summary_.init_rotation.pitch) +
+                std::abs(summary_.init_rotation.yaw), 1e-9);
+  const Eigen::Quaterniond& first_rotation = dataset_.camera_frames[0].world_from_cam.rotation;
+  EXPECT_GT((map_from_world_.rotation * (first_rotation * Eigen::Vector3d::UnitZ())).x(), 1 - 1e-12);
+  EXPECT_GT((map_from_world_.rotation * -(first_rotation * Eigen::Vector3d::UnitY())).z(), 1 - 1e-12);
+  EXPECT_LT((map_from_world_ * dataset_.camera_frames[0].world_from_cam.translation).norm(), 1e-9);
 }
 
 // Colmap-PCD's own code for the first image's pose, transcribed (commit 9cd7d9b):
@@ -191,7 +198,7 @@ TEST_F(ColmapPcd, ImportsAModelInItsInternalFrame) {
   int_from_map.row(2) = Eigen::Vector3d::UnitX().transpose();
   const Rigid3d int_from_world = Rigid3d(Eigen::Quaterniond(int_from_map), Eigen::Vector3d::Zero()) * map_from_world_;
   Reconstruction theirs;
-  Camera camera = dataset_.rig.camera;
+  Camera camera = dataset_.rig.cameras[0].camera;
   camera.camera_id = 1;
   theirs.AddCamera(camera);
   for (size_t i = 0; i < dataset_.camera_frames.size(); ++i) {

@@ -70,7 +70,7 @@ TEST_F(FolderDataset, DetectsFormatAndLoads) {
   const Dataset d = LoadDataset(Source(), AllFrames());
   EXPECT_EQ(d.camera_frames.size(), 8u);
   EXPECT_EQ(d.lidar_frames.size(), 8u);
-  EXPECT_EQ(d.rig.camera.width, 160u);
+  EXPECT_EQ(d.rig.cameras[0].camera.width, 160u);
   EXPECT_EQ(d.camera_frames[2].name, "000002.png");
   EXPECT_TRUE(d.warnings.empty());
 }
@@ -93,8 +93,8 @@ TEST_F(FolderDataset, RoundTripThroughTheWriterWithLinkedFiles) {
   for (size_t i = 0; i < a.lidar_frames.size(); ++i) {
     EXPECT_EQ(a.lidar_frames[i].world_from_lidar.translation, b.lidar_frames[i].world_from_lidar.translation);
   }
-  EXPECT_EQ(a.rig.camera.params, b.rig.camera.params);
-  EXPECT_LT((a.rig.lidar_from_cam.ToMatrix4d() - b.rig.lidar_from_cam.ToMatrix4d()).norm(), 1e-15);
+  EXPECT_EQ(a.rig.cameras[0].camera.params, b.rig.cameras[0].camera.params);
+  EXPECT_LT((a.rig.cameras[0].lidar_from_cam.ToMatrix4d() - b.rig.cameras[0].lidar_from_cam.ToMatrix4d()).norm(), 1e-15);
   EXPECT_EQ(a.ground_truth->exposures, b.ground_truth->exposures);
 }
 
@@ -356,6 +356,104 @@ TEST(ScanIo, ReadsBinPcdAndPlyAndDropsNonFinitePoints) {
   std::ofstream(dir / "bad.pcd") << "garbage";
   EXPECT_THROW(ReadScan(dir / "bad.pcd"), FormatError);
   EXPECT_THROW(ReadScan(dir / "s.xyz"), Error);
+}
+
+}  // namespace
+}  // namespace lvba
+
+namespace lvba {
+namespace {
+
+// A simulated stereo rig written in the folder format: two cameras from rig.yaml's `cameras:`,
+// images named by their camera's folder, paired into shots; selection keeps a shot's images together.
+class RigDataset : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir();
+    SimulatorOptions o;
+    o.frames = 6;
+    o.width = 96, o.height = 72;
+    o.lidar = "spinning32";
+    o.cameras = "stereo";
+    Simulate(o, *dir_ / "sim");
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static testing::TempDir* dir_;
+};
+testing::TempDir* RigDataset::dir_ = nullptr;
+
+TEST_F(RigDataset, LoadsEveryCameraWithItsImagesAndShots) {
+  DatasetLoadOptions o;
+  o.select_keyframes = false;
+  const Dataset d = LoadDataset(*dir_ / "sim", o);
+  ASSERT_EQ(d.rig.cameras.size(), 2u);
+  EXPECT_EQ(d.rig.cameras[0].name, "left");
+  EXPECT_EQ(d.rig.cameras[1].name, "right");
+  EXPECT_EQ(d.rig.cameras[1].camera.camera_id, 2u);
+  // The right camera 0.5 m along the left one's x axis.
+  const Rigid3d left_from_right = d.rig.cameras[0].lidar_from_cam.Inverse() * d.rig.cameras[1].lidar_from_cam;
+  EXPECT_NEAR((left_from_right.translation - Eigen::Vector3d(0.5, 0, 0)).norm(), 0, 0.05);  // extrinsic error
+  ASSERT_EQ(d.camera_frames.size(), 12u);
+  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
+    const CameraFrame& f = d.camera_frames[i];
+    EXPECT_EQ(f.shot, i / 2) << f.name;
+    EXPECT_EQ(f.camera, i % 2) << f.name;
+    EXPECT_EQ(f.name.substr(0, f.name.find('/')), d.rig.cameras[f.camera].name);
+    // Ground truth per image: the pair's true poses are 0.5 m apart.
+    if (f.camera == 1) {
+      EXPECT_NEAR(TranslationDifference(d.ground_truth->world_from_cam[i], d.ground_truth->world_from_cam[i - 1]), 0.5, 1e-9);
+    }
+  }
+  // --frames and keyframes count shots.
+  o.first_frame = 1, o.last_frame = 3;
+  const Dataset two = LoadDataset(*dir_ / "sim", o);
+  ASSERT_EQ(two.camera_frames.size(), 4u);
+  EXPECT_EQ(two.camera_frames[0].name, "left/000001.png");
+  EXPECT_EQ(two.camera_frames[3].name, "right/000002.png");
+  EXPECT_EQ(two.camera_frames[3].shot, 1u);
+}
+
+TEST_F(RigDataset, RigYamlMistakesNameTheKeyAndLine) {
+  const std::string rig = *dir_ / "sim/rig.yaml";
+  std::ifstream in(rig);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(text.find("cameras:"), std::string::npos) << text;
+  struct Case {
+    std::string from, to, expected;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"name: right", "name: left", "two cameras are named 'left'"},
+           {"name: right", "name: my/right", "must be a folder name"},
+           {"cameras:", "camera: {model: PINHOLE, width: 96, height: 72, params: [1, 1, 1, 1]}\ncameras:",
+            "camera belongs inside each entry of cameras"},
+           {"    time_offset: 0\n", "    time_offset: 0\n    rate: 10\n", "unknown key 'rate' in cameras["}}) {
+    testing::TempDir dir;
+    fs::copy(*dir_ / "sim", dir / "copy", fs::copy_options::recursive);
+    std::string changed = text;
+    const size_t at = changed.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    changed.replace(at, c.from.size(), c.to);
+    std::ofstream(dir / "copy/rig.yaml") << changed;
+    try {
+      LoadDataset(dir / "copy");
+      ADD_FAILURE() << "loaded despite " << c.to;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("rig.yaml:"), std::string::npos) << e.what();
+    }
+  }
+  // An image outside every camera's folder.
+  testing::TempDir dir;
+  fs::copy(*dir_ / "sim", dir / "copy", fs::copy_options::recursive);
+  fs::copy_file(dir / "copy/camera/images/left/000000.png", dir / "copy/camera/images/stray.png");
+  std::ofstream(dir / "copy/camera/images.txt", std::ios::app) << "9.0 stray.png\n";
+  try {
+    LoadDataset(dir / "copy");
+    ADD_FAILURE() << "loaded an image of no camera";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("images.txt:14: image stray.png is not in a camera's folder"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

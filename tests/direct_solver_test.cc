@@ -5,7 +5,10 @@
 
 #include <ceres/ceres.h>
 
+#include <array>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <random>
 
 #include "geometry/rigid3.h"
@@ -16,6 +19,8 @@
 #include "visual/photometric_cost.h"
 #include "visual/pose_manifold.h"
 #include "visual/pose_prior.h"
+#include "visual/tied_pose_cost.h"
+#include "support/jacobian_check.h"
 
 namespace lvba {
 namespace {
@@ -143,6 +148,117 @@ TEST(DirectSolver, PhotometricBundleAdjustmentReachesCeresOptimum) {
   }
   // Both moved the cameras: the test compares two solves, not two starts.
   EXPECT_GT(TranslationDifference(direct.world_from_cam[5], dataset.camera_frames[5].world_from_cam), 1e-3);
+}
+
+}  // namespace
+}  // namespace lvba
+
+namespace lvba {
+namespace {
+
+// A rig shot: the follower's pose is F * the leader's. Both solvers carry it (the direct one as a
+// tied block through the adjoint, Ceres through TiedPoseCost's ambient chain rule); priors on
+// both that F cannot satisfy at once meet at the same compromise, and the follower stays F * leader.
+TEST(DirectSolver, TiedPosesFollowTheirLeaderAndMatchCeres) {
+  const Rigid3d f(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, 0.1).normalized())),
+                  Eigen::Vector3d(0.5, -0.1, 0.05));
+  const Rigid3d leader_prior(Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(1, 2, 3));
+  // The follower's prior disagrees with F * leader_prior by 2 cm and 0.3 deg.
+  const Rigid3d disagreement(Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * M_PI / 180, Eigen::Vector3d::UnitX())),
+                             Eigen::Vector3d(0.02, 0, 0));
+  const Rigid3d follower_prior = disagreement * f * leader_prior;
+  const Rigid3d start(Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY())) * leader_prior.rotation,
+                      leader_prior.translation + Eigen::Vector3d(0.3, -0.2, 0.1));
+
+  std::array<double, 7> leader_d, follower_d, correction_d, leader_c, correction_c;
+  PoseToBlock(start, leader_d.data());
+  PoseToBlock(Rigid3d(), follower_d.data());  // any start: the tie sets it
+  PoseToBlock(Rigid3d(), correction_d.data());
+  leader_c = leader_d, correction_c = correction_d;
+  DirectProblem direct;
+  direct.AddParameterBlock(leader_d.data(), true);
+  direct.AddParameterBlock(follower_d.data(), true);
+  direct.AddParameterBlock(correction_d.data(), true);
+  direct.SetParameterBlockConstant(correction_d.data());
+  direct.TiePoseBlock(follower_d.data(), leader_d.data(), f.rotation, f.translation);
+  direct.AddResidualBlock(MakeCorrectedPosePriorCost(leader_prior, 0.01, 0.01), nullptr, {leader_d.data(), correction_d.data()});
+  direct.AddResidualBlock(MakeCorrectedPosePriorCost(follower_prior, 0.01, 0.01), nullptr, {follower_d.data(), correction_d.data()});
+  DirectSolverOptions options;
+  options.function_tolerance = 1e-14;
+  direct.Solve(options);
+
+  CamFromWorldManifold manifold;
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem ceres_problem(po);
+  ceres_problem.AddParameterBlock(leader_c.data(), 7, &manifold);
+  ceres_problem.AddParameterBlock(correction_c.data(), 7, &manifold);
+  ceres_problem.SetParameterBlockConstant(correction_c.data());
+  ceres_problem.AddResidualBlock(MakeCorrectedPosePriorCost(leader_prior, 0.01, 0.01), nullptr, leader_c.data(), correction_c.data());
+  ceres_problem.AddResidualBlock(new TiedPoseCost(MakeCorrectedPosePriorCost(follower_prior, 0.01, 0.01), {0, 1}, {f, std::nullopt}),
+                                 nullptr, leader_c.data(), correction_c.data());
+  ceres::Solver::Options so;
+  so.function_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-14;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &ceres_problem, &summary);
+
+  const Rigid3d leader = BlockToPose(leader_d.data());
+  EXPECT_LT(TranslationDifference(leader, BlockToPose(leader_c.data())), 1e-6);
+  EXPECT_LT(RotationDifferenceDeg(leader.rotation, BlockToPose(leader_c.data()).rotation), 1e-5);
+  EXPECT_LT(TranslationDifference(BlockToPose(follower_d.data()), f * leader), 1e-12);
+  EXPECT_LT(RotationDifferenceDeg(BlockToPose(follower_d.data()).rotation, (f * leader).rotation), 1e-9);
+  // A compromise: neither prior is met.
+  EXPECT_GT(TranslationDifference(leader, leader_prior), 0.001);
+  EXPECT_GT(TranslationDifference(f * leader, follower_prior), 0.001);
+}
+
+TEST(TiedPoseCost, JacobianIsTheFollowersThroughTheTie) {
+  const Rigid3d f(Eigen::Quaterniond(Eigen::AngleAxisd(-0.7, Eigen::Vector3d(1, 0.3, -0.2).normalized())),
+                  Eigen::Vector3d(-0.2, 0.4, 1.1));
+  const Rigid3d prior(Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY())), Eigen::Vector3d(0.3, 0.1, -2));
+  const TiedPoseCost cost(MakeCorrectedPosePriorCost(prior, 0.01, 0.02), {0, 1}, {f, std::nullopt});
+  std::array<double, 7> x, d;
+  PoseToBlock(Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX())), Eigen::Vector3d(1, -1, 0.5)), x.data());
+  PoseToBlock(Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ())), Eigen::Vector3d::Zero()), d.data());
+  Eigen::Matrix<double, 6, 7, Eigen::RowMajor> ambient;
+  Eigen::VectorXd r(6);
+  double* jacobians[2] = {ambient.data(), nullptr};
+  const double* parameters[2] = {x.data(), d.data()};
+  ASSERT_TRUE(cost.Evaluate(parameters, r.data(), jacobians));
+  // The values: those of the follower's own cost.
+  std::array<double, 7> follower;
+  PoseToBlock(f * BlockToPose(x.data()), follower.data());
+  std::unique_ptr<ceres::CostFunction> plain(MakeCorrectedPosePriorCost(prior, 0.01, 0.02));
+  Eigen::VectorXd expected(6);
+  const double* follower_parameters[2] = {follower.data(), d.data()};
+  ASSERT_TRUE(plain->Evaluate(follower_parameters, expected.data(), nullptr));
+  EXPECT_LT((r - expected).norm(), 1e-12);
+  Eigen::Matrix<double, 7, 6, Eigen::RowMajor> plus;
+  CamFromWorldManifold().PlusJacobian(x.data(), plus.data());
+  EXPECT_TRUE(testing::JacobianMatchesNumeric(ambient * plus, [&](const Eigen::VectorXd& delta) {
+    std::array<double, 7> moved;
+    CamFromWorldManifold().Plus(x.data(), delta.data(), moved.data());
+    const double* p[2] = {moved.data(), d.data()};
+    Eigen::VectorXd out(6);
+    cost.Evaluate(p, out.data(), nullptr);
+    return out;
+  }));
+  // Two inner blocks from one outer block (a patch between two cameras of one shot): their
+  // Jacobians add up.
+  const TiedPoseCost shared(MakeCorrectedPosePriorCost(prior, 0.01, 0.02), {0, 0}, {f, std::nullopt});
+  const double* one[1] = {x.data()};
+  double* one_jacobian[1] = {ambient.data()};
+  ASSERT_TRUE(shared.Evaluate(one, r.data(), one_jacobian));
+  EXPECT_TRUE(testing::JacobianMatchesNumeric(ambient * plus, [&](const Eigen::VectorXd& delta) {
+    std::array<double, 7> moved;
+    CamFromWorldManifold().Plus(x.data(), delta.data(), moved.data());
+    const double* p[1] = {moved.data()};
+    Eigen::VectorXd out(6);
+    shared.Evaluate(p, out.data(), nullptr);
+    return out;
+  }));
 }
 
 }  // namespace

@@ -178,7 +178,7 @@ TEST_F(Evaluation, DeterministicAndReportHasStableKeys) {
 TEST_F(Evaluation, ModelPosesAreMatchedByNameAndBadInputIsNamed) {
   // A COLMAP model holding the true poses of frames 2..7 under their names, ids in another order.
   Reconstruction model;
-  Camera camera = dataset_->rig.camera;
+  Camera camera = dataset_->rig.cameras[0].camera;
   camera.camera_id = 3;
   model.AddCamera(camera);
   for (size_t i = 2; i < 8; ++i) {

@@ -64,13 +64,13 @@ TEST(FastLivo2, LoadsTheLayoutAndUndistortsOnce) {
   fs::create_directories(root + "/all_image");
   fs::create_directories(root + "/all_pcd_body");
   Rig rig = folder.rig;
-  const Camera pinhole = rig.camera;
-  rig.camera.model_id = CameraModelId::kOpenCV;
-  rig.camera.params = {pinhole.params[0], pinhole.params[1], pinhole.params[2], pinhole.params[3], -0.12, 0.02, 0.001, -0.0005};
+  const Camera pinhole = rig.cameras[0].camera;
+  rig.cameras[0].camera.model_id = CameraModelId::kOpenCV;
+  rig.cameras[0].camera.params = {pinhole.params[0], pinhole.params[1], pinhole.params[2], pinhole.params[3], -0.12, 0.02, 0.001, -0.0005};
   WriteRigYaml(root + "/rig.yaml", rig);
   std::vector<TimedPose> image_poses, lidar_poses;
   for (const CameraFrame& f : folder.camera_frames) {
-    WriteImagePng(root + "/all_image/" + TimeName(f.timestamp, ".png"), Distort(ReadImageRgb8(f.image_path), pinhole, rig.camera));
+    WriteImagePng(root + "/all_image/" + TimeName(f.timestamp, ".png"), Distort(ReadImageRgb8(f.image_path), pinhole, rig.cameras[0].camera));
     image_poses.push_back({f.timestamp, f.world_from_cam});
   }
   for (const LidarFrame& f : folder.lidar_frames) {
@@ -87,8 +87,8 @@ TEST(FastLivo2, LoadsTheLayoutAndUndistortsOnce) {
   EXPECT_EQ(livo.format, "fastlivo2");
   ASSERT_EQ(livo.camera_frames.size(), folder.camera_frames.size());
   ASSERT_EQ(livo.lidar_frames.size(), folder.lidar_frames.size());
-  EXPECT_EQ(livo.rig.camera.model_id, CameraModelId::kPinhole);
-  EXPECT_EQ(livo.rig.camera.params, pinhole.params);
+  EXPECT_EQ(livo.rig.cameras[0].camera.model_id, CameraModelId::kPinhole);
+  EXPECT_EQ(livo.rig.cameras[0].camera.params, pinhole.params);
   for (size_t i = 0; i < livo.camera_frames.size(); ++i) {
     EXPECT_LT(TranslationDifference(livo.camera_frames[i].world_from_cam, folder.camera_frames[i].world_from_cam), 1e-6);
     EXPECT_NEAR(livo.camera_frames[i].timestamp, folder.camera_frames[i].timestamp, 1e-6);

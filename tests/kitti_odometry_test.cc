@@ -46,9 +46,9 @@ TEST(KittiOdometry, LoadsSequenceWithGroundTruthAndInitialPoses) {
   fs::create_directories(seq + "/image_2");
   fs::create_directories(seq + "/velodyne");
   fs::create_directories(dir / "odometry/poses");
-  const Camera& cam = sim.rig.camera;
+  const Camera& cam = sim.rig.cameras[0].camera;
   const Eigen::Vector3d b(0.54, 0.0, 0.0);  // cam2 = cam0 + b
-  const Rigid3d cam2_from_velo = sim.rig.lidar_from_cam.Inverse();
+  const Rigid3d cam2_from_velo = sim.rig.cameras[0].lidar_from_cam.Inverse();
   const Rigid3d cam0_from_velo = Rigid3d(Eigen::Quaterniond::Identity(), -b) * cam2_from_velo;
   {
     std::ofstream calib(seq + "/calib.txt");
@@ -77,14 +77,14 @@ TEST(KittiOdometry, LoadsSequenceWithGroundTruthAndInitialPoses) {
   const Dataset d = LoadDataset(seq, all);
   EXPECT_EQ(d.format, "kitti_odometry");
   ASSERT_EQ(d.lidar_frames.size(), 5u);
-  EXPECT_EQ(d.rig.camera.width, 160u);
-  EXPECT_EQ(d.rig.camera.height, 120u);
-  EXPECT_LT((d.rig.lidar_from_cam.ToMatrix4d() - sim.rig.lidar_from_cam.ToMatrix4d()).norm(), 1e-9);
+  EXPECT_EQ(d.rig.cameras[0].camera.width, 160u);
+  EXPECT_EQ(d.rig.cameras[0].camera.height, 120u);
+  EXPECT_LT((d.rig.cameras[0].lidar_from_cam.ToMatrix4d() - sim.rig.cameras[0].lidar_from_cam.ToMatrix4d()).norm(), 1e-9);
   ASSERT_TRUE(d.ground_truth.has_value());
   for (size_t i = 0; i < 5; ++i) {
     EXPECT_LT(TranslationDifference(d.lidar_frames[i].world_from_lidar, sim.ground_truth->world_from_lidar[i]), 1e-9);
     // The camera of a KITTI odometry frame is the LiDAR pose times the extrinsic.
-    const Rigid3d expected = sim.ground_truth->world_from_lidar[i] * sim.rig.lidar_from_cam;
+    const Rigid3d expected = sim.ground_truth->world_from_lidar[i] * sim.rig.cameras[0].lidar_from_cam;
     EXPECT_LT(TranslationDifference(d.camera_frames[i].world_from_cam, expected), 1e-9);
   }
 

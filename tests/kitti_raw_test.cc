@@ -39,10 +39,10 @@ TEST_F(KittiRaw, CountsCameraAndTimestamps) {
   EXPECT_EQ(DetectDatasetFormat(testing::KittiRawDrive()), "kitti_raw");
   EXPECT_EQ(d.lidar_frames.size(), 51u);
   EXPECT_EQ(d.camera_frames.size(), 51u);
-  EXPECT_EQ(d.rig.camera.width, 1242u);
-  EXPECT_EQ(d.rig.camera.height, 375u);
-  EXPECT_NEAR(d.rig.camera.params[0], 721.5377, 1e-9);
-  EXPECT_NEAR(d.rig.camera.params[2], 609.5593, 1e-9);
+  EXPECT_EQ(d.rig.cameras[0].camera.width, 1242u);
+  EXPECT_EQ(d.rig.cameras[0].camera.height, 375u);
+  EXPECT_NEAR(d.rig.cameras[0].camera.params[0], 721.5377, 1e-9);
+  EXPECT_NEAR(d.rig.cameras[0].camera.params[2], 609.5593, 1e-9);
   EXPECT_EQ(d.camera_frames[0].name, "0000000000.png");
   // 2011-09-26 13:08:24.967930880 UTC.
   EXPECT_NEAR(d.camera_frames[0].timestamp, 1317042504.967930880, 1e-5);
@@ -94,11 +94,11 @@ TEST(KittiRawFormulas, DevkitMercatorAndTimestamps) {
 // Projects a scan into its image; returns the fraction of all points landing inside.
 double InsideFraction(const Dataset& d, size_t frame) {
   const Scan scan = ReadScan(d.lidar_frames[frame].scan_path).points;
-  const Rigid3d cam_from_lidar = d.rig.lidar_from_cam.Inverse();
+  const Rigid3d cam_from_lidar = d.rig.cameras[0].lidar_from_cam.Inverse();
   size_t inside = 0;
   for (const LidarPoint& p : scan) {
     const Eigen::Vector3d pc = cam_from_lidar * p.Position();
-    inside += pc.z() > 0.5 && d.rig.camera.IsInside(d.rig.camera.ImgFromCam(pc));
+    inside += pc.z() > 0.5 && d.rig.cameras[0].camera.IsInside(d.rig.cameras[0].camera.ImgFromCam(pc));
   }
   return double(inside) / scan.size();
 }
@@ -115,7 +115,7 @@ TEST_F(KittiRaw, LidarPointsLandInTheImage) {
 // Depth discontinuities of the projected scan (object outlines seen by the LiDAR) must fall on image
 // gradients; with the true extrinsic they do better than with one rotated by 2 degrees.
 double EdgeScore(const Dataset& d, size_t frame, const Rigid3d& lidar_from_cam, const std::vector<float>& gradient) {
-  const Camera& cam = d.rig.camera;
+  const Camera& cam = d.rig.cameras[0].camera;
   const Scan scan = ReadScan(d.lidar_frames[frame].scan_path).points;
   const Rigid3d cam_from_lidar = lidar_from_cam.Inverse();
   double sum = 0;
@@ -167,9 +167,9 @@ TEST_F(KittiRaw, DepthEdgesAlignWithImageEdgesBetterThanUnderARotatedExtrinsic) 
   double truth = 0, yawed = 0, pitched = 0;
   for (size_t frame = 0; frame < 51; frame += 10) {
     const std::vector<float> gradient = GradientMagnitude(ReadImageRgb8(d.camera_frames[frame].image_path));
-    truth += EdgeScore(d, frame, d.rig.lidar_from_cam, gradient);
-    yawed += EdgeScore(d, frame, d.rig.lidar_from_cam * yaw, gradient);
-    pitched += EdgeScore(d, frame, d.rig.lidar_from_cam * pitch, gradient);
+    truth += EdgeScore(d, frame, d.rig.cameras[0].lidar_from_cam, gradient);
+    yawed += EdgeScore(d, frame, d.rig.cameras[0].lidar_from_cam * yaw, gradient);
+    pitched += EdgeScore(d, frame, d.rig.cameras[0].lidar_from_cam * pitch, gradient);
   }
   EXPECT_GT(truth, 1.1 * yawed) << truth << " vs " << yawed;
   EXPECT_GT(truth, 1.1 * pitched) << truth << " vs " << pitched;

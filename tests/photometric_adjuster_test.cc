@@ -29,7 +29,7 @@ TEST(PhotometricBundleAdjuster, CountsBlocksExactlyAndHoldsConstantBlocks) {
   }
   const std::vector<double> exposures(n, 1.0);
   const std::vector<ScenePoint> points = GenerateScenePoints(frames, start, 0, options);
-  Reconstruction rec = ScenePointsToReconstruction(points, *frames.camera, start, exposures, names);
+  Reconstruction rec = ScenePointsToReconstruction(points, frames.cameras, start, exposures, names);
 
   // Images 0-4 in the problem (5 is left out), image 2's pose and images 0 and 3's exposures held.
   VisualBAConfig config;

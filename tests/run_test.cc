@@ -248,3 +248,44 @@ TEST(Help, EveryCommandDocumentsItself) {
 
 }  // namespace
 }  // namespace lvba
+
+namespace lvba {
+namespace {
+
+// A simulated surround rig (three cameras) through `lvba run` and the real colmap: one COLMAP
+// camera per rig camera, every image registered under the dataset's image root, ground-truth
+// errors and the evaluation per camera.
+TEST(RigRun, SurroundRigGivesOneModelThatColmapReads) {
+  testing::TempDir dir;
+  const std::string sim = dir / "sim", out = dir / "out";
+  ASSERT_EQ(testing::RunCommand(kLvba + " simulate --cameras surround --frames 8 --width 160 --height 120 --out " + sim)
+                .exit_code, 0);
+  const auto run = testing::RunCommand(kLvba + " run --dataset " + sim + " --no-keyframes --no-trainer-outputs --quiet --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_TRUE(testing::ColmapAvailable());
+  const auto analyzer = testing::RunCommand("colmap model_analyzer --path " + out + "/sparse/0");
+  ASSERT_EQ(analyzer.exit_code, 0) << analyzer.output;
+  EXPECT_EQ(testing::ColmapAnalyzerValue(analyzer.output, "Cameras"), 3.0) << analyzer.output;
+  EXPECT_EQ(testing::ColmapAnalyzerValue(analyzer.output, "Registered images"), 24.0) << analyzer.output;
+  // The image root is the dataset's: every name resolves there.
+  const std::string ini = testing::ReadText(out + "/project.ini");
+  EXPECT_NE(ini.find("image_path=" + fs::absolute(sim + "/camera/images").lexically_normal().string()), std::string::npos) << ini;
+  const Reconstruction model = ReadModel(out + "/sparse/0");
+  for (const auto& [id, image] : model.Images()) {
+    EXPECT_TRUE(fs::exists(sim + "/camera/images/" + image.name)) << image.name;
+    const std::string camera = image.name.substr(0, image.name.find('/'));
+    EXPECT_EQ(image.camera_id, camera == "front" ? 1u : camera == "left" ? 2u : 3u) << image.name;
+  }
+  const nlohmann::json m = ReadJson(out + "/report.json")["metrics"];
+  ASSERT_EQ(m["final"]["cameras"].size(), 3u) << m.dump();
+  for (size_t c = 0; c < 3; ++c) {
+    EXPECT_GT(m["final"]["cameras"][c]["psnr"].get<double>(), m["initial"]["cameras"][c]["psnr"].get<double>()) << m.dump();
+  }
+  // Per-camera TUM files.
+  for (const char* f : {"camera_poses.txt", "camera_poses_left.txt", "camera_poses_right.txt"}) {
+    EXPECT_TRUE(fs::is_regular_file(out + "/poses/" + f)) << f;
+  }
+}
+
+}  // namespace
+}  // namespace lvba

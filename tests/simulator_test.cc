@@ -108,7 +108,7 @@ Consistency MeasureConsistency(const Dataset& d, size_t frame, const Rigid3d& wo
     const Eigen::Vector3d p_cam = cam_from_lidar * scan[i].Position();
     if (p_cam.z() < 1.0 || p_cam.norm() > 25) continue;
     Eigen::Vector3f rgb;
-    if (!SampleBilinear(image, d.rig.camera.ImgFromCam(p_cam).x(), d.rig.camera.ImgFromCam(p_cam).y(), &rgb)) continue;
+    if (!SampleBilinear(image, d.rig.cameras[0].camera.ImgFromCam(p_cam).x(), d.rig.cameras[0].camera.ImgFromCam(p_cam).y(), &rgb)) continue;
     a.push_back(Luminance(rgb));
     b.push_back(scan[i].intensity);
   }

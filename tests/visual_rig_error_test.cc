@@ -35,9 +35,9 @@ TEST(VisualRigError, ExtrinsicErrorAndTimeOffsetAreAbsorbedAndRollDoesNotCreep) 
   std::vector<TimedPose> lidar_truth;
   for (size_t j = 0; j < d.lidar_frames.size(); ++j) lidar_truth.push_back({d.lidar_frames[j].timestamp, d.ground_truth->world_from_lidar[j]});
   const Rigid3d true_lidar_from_cam = InterpolatePose(lidar_truth, d.camera_frames[0].timestamp).Inverse() * gt[0];
-  ASSERT_GT(RotationDifferenceDeg(d.rig.lidar_from_cam.rotation, true_lidar_from_cam.rotation), 1.0);
-  ASSERT_GT(TranslationDifference(d.rig.lidar_from_cam, true_lidar_from_cam), 0.02);
-  d.rig.lidar_from_cam.translation = true_lidar_from_cam.translation;
+  ASSERT_GT(RotationDifferenceDeg(d.rig.cameras[0].lidar_from_cam.rotation, true_lidar_from_cam.rotation), 1.0);
+  ASSERT_GT(TranslationDifference(d.rig.cameras[0].lidar_from_cam, true_lidar_from_cam), 0.02);
+  d.rig.cameras[0].lidar_from_cam.translation = true_lidar_from_cam.translation;
   LidarStageOptions lo;
   lo.skip_ba = true;
   const LidarStageResult lidar = RunLidarStage(d, lo);
@@ -64,7 +64,7 @@ TEST(VisualRigError, ExtrinsicErrorAndTimeOffsetAreAbsorbedAndRollDoesNotCreep) 
   EXPECT_LT(ComputePoseErrors(r.world_from_cam, gt).translation_aligned.median, 0.01);
   EXPECT_LT(Median(roll), 0.05);
   // The shared prior correction found most of the extrinsic's rotation error.
-  const Rigid3d true_correction = true_lidar_from_cam.Inverse() * d.rig.lidar_from_cam;
+  const Rigid3d true_correction = true_lidar_from_cam.Inverse() * d.rig.cameras[0].lidar_from_cam;
   EXPECT_LT(RotationDifferenceDeg(r.ba.prior_correction.rotation, true_correction.rotation), 0.5);
   // 2 deg is far outside what per-frame noise makes: D is significant and kept (chi-square 1544).
   EXPECT_GT(r.ba.correction_chi2, 100.0);

@@ -73,7 +73,7 @@ bool Residuals(const Probe& p, const Block& b, const Eigen::Vector3d& shift, std
   PoseToBlock(ref, ref_block);
   PoseToBlock(target, target_block);
   const double* parameters[4] = {ref_block, target_block, &p.exposure[b.ref], &p.exposure[b.target]};
-  const PhotometricCost cost(b.patch.get(), &p.frames.pyramids[b.target].Level(p.level), p.frames.camera, p.level,
+  const PhotometricCost cost(b.patch.get(), &p.frames.pyramids[b.target].Level(p.level), &p.frames.CameraOf(b.target), p.level,
                              p.options.photometric_sigma);
   r->resize(cost.num_residuals());
   if (d_ref == nullptr) return cost.Evaluate(parameters, r->data(), nullptr);
@@ -228,7 +228,7 @@ void CompareWith(const Probe& p, const std::vector<Block>& blocks, const std::ve
   std::sort(gains.begin(), gains.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   for (size_t i = 0; i < std::min<size_t>(25, gains.size()); ++i) {
     const Block& b = *gains[i].second;
-    const Eigen::Vector2d px = p.frames.camera->ImgFromCam(p.truth[b.ref] * b.patch->point);
+    const Eigen::Vector2d px = p.frames.CameraOf(b.ref).ImgFromCam(p.truth[b.ref] * b.patch->point);
     std::printf("  gain %8.1f %-20s ref %3u target %3u  %5.1f m  rms %5.2f  px (%.0f, %.0f)  p (%.2f %.2f %.2f) n (%.2f %.2f %.2f)\n",
                 gains[i].first, b.kind.c_str(), b.ref, b.target, b.distance, b.rms, px.x(), px.y(), b.patch->point.x(),
                 b.patch->point.y(), b.patch->point.z(), b.patch->normal.x(), b.patch->normal.y(), b.patch->normal.z());

@@ -105,6 +105,8 @@ void AddSimulate(CLI::App* app) {
   cmd->add_option("--exposure-range", opt->exposure_range, "LO,HI: range of the per-frame exposure")
       ->capture_default_str();
   cmd->add_option("--image-noise", s.image_noise, "sigma of the image noise in 8-bit levels")->capture_default_str();
+  cmd->add_option("--cameras", s.cameras, "mono, stereo (left/right 0.5 m apart) or surround (front/left/right)")
+      ->capture_default_str();
   cmd->callback([opt] {
     SimulatorOptions& s = opt->sim;
     std::tie(s.pose_noise_m, s.pose_noise_deg) = ParsePair(opt->pose_noise, "--pose-noise");
@@ -144,16 +146,23 @@ void AddInspect(CLI::App* app) {
       }
     }
     const Dataset d = LoadFromArgs(opt.get());
-    double path = 0;
-    for (size_t i = 1; i < d.camera_frames.size(); ++i) {
-      path += TranslationDifference(d.camera_frames[i].world_from_cam, d.camera_frames[i - 1].world_from_cam);
+    double path = 0;  // of the first camera
+    const CameraFrame* last = nullptr;
+    for (const CameraFrame& f : d.camera_frames) {
+      if (f.camera != 0) continue;
+      if (last != nullptr) path += TranslationDifference(f.world_from_cam, last->world_from_cam);
+      last = &f;
     }
     size_t lidar_keyframes = 0;
     for (const LidarFrame& f : d.lidar_frames) lidar_keyframes += f.keyframe ? 1 : 0;
-    std::cout << "format: " << d.format << "\n"
-              << "camera: " << CameraModelName(d.rig.camera.model_id) << " " << d.rig.camera.width << "x"
-              << d.rig.camera.height << "\n"
-              << "camera frames: " << d.camera_frames.size() << " (path " << path << " m, "
+    std::cout << "format: " << d.format << "\n";
+    for (const RigCamera& c : d.rig.cameras) {
+      size_t images = 0;
+      for (const CameraFrame& f : d.camera_frames) images += &d.rig.cameras[f.camera] == &c ? 1 : 0;
+      std::cout << "camera" << (c.name.empty() ? std::string() : " " + c.name) << ": " << CameraModelName(c.camera.model_id)
+                << " " << c.camera.width << "x" << c.camera.height << ", " << images << " images\n";
+    }
+    std::cout << "camera frames: " << d.camera_frames.size() << " (path " << path << " m, "
               << d.camera_frames.back().timestamp - d.camera_frames.front().timestamp << " s)\n"
               << "lidar frames: " << d.lidar_frames.size() << " (" << lidar_keyframes << " nearest to a camera frame)\n"
               << "ground truth: " << (d.ground_truth ? "yes" : "no") << "\n";

@@ -18,6 +18,8 @@ void AddDatasetOptions(CLI::App* cmd, DatasetArgs* args) {
   cmd->add_option("--initial-poses", args->load.initial_poses,
                   "kitti_odometry: TUM world_from_lidar initial poses; rosbag: TUM poses replacing the pose topic");
   cmd->add_flag("!--no-keyframes", args->load.select_keyframes, "keep every camera frame in the range");
+  cmd->add_option("--cameras", args->load.kitti_cameras, "kitti_raw: cameras of the rig, e.g. 2,3 (default 2)")
+      ->delimiter(',');
   cmd->add_option("--perturb-cameras", args->perturb_cameras,
                   "T_M,R_DEG: add lvba simulate's pose noise to every input camera pose (a bad start, for tests)");
   AddRosbagOptions(cmd, &args->load.rosbag);

@@ -47,7 +47,7 @@ void AddModelFromPoses(CLI::App* app) {
       Image image;
       image.name = f.name;
       image.image_id = static_cast<image_t>(i + 1);
-      image.camera_id = 1;
+      image.camera_id = d.CameraOf(i).camera.camera_id;
       if (!opt->database.empty()) {
         auto it = ids.find(f.name);
         if (it == ids.end()) throw FormatError(opt->database + ": has no image named " + f.name);
@@ -55,7 +55,7 @@ void AddModelFromPoses(CLI::App* app) {
       }
       image.cam_from_world = f.world_from_cam.Inverse();
       if (cameras.insert(image.camera_id).second) {
-        Camera camera = d.rig.camera;
+        Camera camera = d.CameraOf(i).camera;
         camera.camera_id = image.camera_id;
         model.AddCamera(camera);
       }

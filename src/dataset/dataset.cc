@@ -1,7 +1,11 @@
 #include "dataset/dataset.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <numeric>
 #include <set>
+
+#include "util/error.h"
 
 #include "util/nearest_in_time.h"
 
@@ -10,6 +14,36 @@ namespace lvba {
 size_t Dataset::NearestLidarFrame(size_t camera_index) const {
   return NearestInTime(lidar_frames, camera_frames.at(camera_index).timestamp,
                        [](const LidarFrame& f) { return f.timestamp; });
+}
+
+void SortImagesAndNumberShots(Dataset* d) {
+  std::vector<CameraFrame>& frames = d->camera_frames;
+  std::vector<size_t> order(frames.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return frames[a].timestamp != frames[b].timestamp ? frames[a].timestamp < frames[b].timestamp
+                                                      : frames[a].camera < frames[b].camera;
+  });
+  std::vector<CameraFrame> sorted;
+  for (size_t i : order) sorted.push_back(frames[i]);
+  frames = std::move(sorted);
+  if (d->ground_truth && d->ground_truth->world_from_cam.size() == order.size()) {
+    std::vector<Rigid3d> gt;
+    for (size_t i : order) gt.push_back(d->ground_truth->world_from_cam[i]);
+    d->ground_truth->world_from_cam = std::move(gt);
+  }
+  // A shot is camera 0's image and, of the other cameras, the images nearest to it in time.
+  std::vector<CameraFrame> first_camera;
+  for (const CameraFrame& f : frames) {
+    if (f.camera == 0) first_camera.push_back(f);
+  }
+  if (first_camera.empty() && !frames.empty()) {
+    throw FormatError(d->root + ": no image of the rig's first camera" +
+                      (d->rig.cameras.empty() ? std::string() : " (" + d->rig.cameras[0].name + ")"));
+  }
+  for (CameraFrame& f : frames) {
+    f.shot = static_cast<uint32_t>(NearestInTime(first_camera, f.timestamp, [](const CameraFrame& c) { return c.timestamp; }));
+  }
 }
 
 std::vector<std::string> DatasetInputPaths(const Dataset& dataset) {

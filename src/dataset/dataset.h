@@ -15,12 +15,21 @@
 
 namespace lvba {
 
-struct Rig {
-  Camera camera;
+// One camera of the rig.
+struct RigCamera {
+  Camera camera;  // camera.camera_id is the camera's index + 1 (its COLMAP camera id)
   // Maps camera-frame coordinates into the LiDAR frame: x_lidar = lidar_from_cam * x_cam.
   Rigid3d lidar_from_cam;
   // t_cam = t_lidar + time_offset (seconds): the camera clock's lag behind the LiDAR clock.
   double time_offset = 0.0;
+  // Its image folder relative to the image root ("image_02"). For a rig of several cameras it
+  // prefixes the image names (COLMAP's names are relative to one image root); empty for one.
+  std::string name;
+};
+
+// A LiDAR and the cameras around it (one or more).
+struct Rig {
+  std::vector<RigCamera> cameras = std::vector<RigCamera>(1);
 };
 
 struct LidarFrame {
@@ -34,11 +43,16 @@ struct LidarFrame {
   std::optional<SweepMotion> sweep;
 };
 
+// One image.
 struct CameraFrame {
-  double timestamp = 0.0;  // on the LiDAR clock (time_offset already applied)
+  double timestamp = 0.0;  // on the LiDAR clock (its camera's time_offset already applied)
   std::string name;        // unique; the COLMAP image name
   std::string image_path;
   Rigid3d world_from_cam;
+  uint32_t camera = 0;     // index into rig.cameras
+  // Index of the rig's shot (the trigger all cameras share; KITTI's frame number): frame
+  // selection keeps or drops a shot's images together.
+  uint32_t shot = 0;
 };
 
 struct GroundTruth {
@@ -52,7 +66,7 @@ struct Dataset {
   std::string format;  // "folder", "kitti_raw", "kitti_odometry", "fastlivo2"
   Rig rig;
   std::vector<LidarFrame> lidar_frames;    // sorted by time
-  std::vector<CameraFrame> camera_frames;  // sorted by time
+  std::vector<CameraFrame> camera_frames;  // sorted by (time, camera)
   std::optional<GroundTruth> ground_truth;
   // Things the loader skipped or repaired (empty scans, dropped NaN points): the run report lists them.
   std::vector<std::string> warnings;
@@ -62,7 +76,13 @@ struct Dataset {
 
   // Index of the LiDAR frame nearest in time to camera frame `camera_index`.
   size_t NearestLidarFrame(size_t camera_index) const;
+  // The rig camera that took camera frame `camera_index`.
+  const RigCamera& CameraOf(size_t camera_index) const { return rig.cameras.at(camera_frames.at(camera_index).camera); }
 };
+
+// Sorts camera_frames (and the ground truth's cameras) by (time, camera) and numbers the shots.
+// Every loader calls it last.
+void SortImagesAndNumberShots(Dataset* dataset);
 
 // root, the folders of every image and scan, and outside_files.
 std::vector<std::string> DatasetInputPaths(const Dataset& dataset);

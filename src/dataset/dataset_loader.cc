@@ -34,11 +34,11 @@ void ValidateImages(Dataset* dataset) {
   for (const CameraFrame& frame : dataset->camera_frames) {
     ImageReadInfo info;
     const ImageRgb8 image = ReadImageRgb8(frame.image_path, &info);
-    if (static_cast<uint64_t>(image.width) != dataset->rig.camera.width ||
-        static_cast<uint64_t>(image.height) != dataset->rig.camera.height) {
+    const Camera& camera = dataset->rig.cameras.at(frame.camera).camera;
+    if (static_cast<uint64_t>(image.width) != camera.width || static_cast<uint64_t>(image.height) != camera.height) {
       throw FormatError(frame.image_path + ": image is " + std::to_string(image.width) + "x" +
-                        std::to_string(image.height) + " but the camera is " +
-                        std::to_string(dataset->rig.camera.width) + "x" + std::to_string(dataset->rig.camera.height));
+                        std::to_string(image.height) + " but the camera is " + std::to_string(camera.width) + "x" +
+                        std::to_string(camera.height));
     }
     info.source_channels = info.source_channels == 1 ? 1 : 3;  // alpha is dropped: RGBA counts as colour
     if (first_path.empty()) {
@@ -56,6 +56,26 @@ void ValidateImages(Dataset* dataset) {
   }
 }
 
+// Keeps the images for which keep(i) holds, with their ground truth; shots renumbered 0, 1, ...
+// in the order they come.
+template <typename Keep>
+void KeepImages(Dataset* dataset, Keep keep) {
+  std::optional<GroundTruth>& gt = dataset->ground_truth;
+  const bool has_gt = gt && gt->world_from_cam.size() == dataset->camera_frames.size();
+  std::vector<CameraFrame> kept;
+  std::vector<Rigid3d> kept_gt;
+  std::map<uint32_t, uint32_t> new_shot;
+  for (size_t i = 0; i < dataset->camera_frames.size(); ++i) {
+    if (!keep(i)) continue;
+    CameraFrame f = dataset->camera_frames[i];
+    f.shot = new_shot.emplace(f.shot, static_cast<uint32_t>(new_shot.size())).first->second;
+    kept.push_back(f);
+    if (has_gt) kept_gt.push_back(gt->world_from_cam[i]);
+  }
+  dataset->camera_frames = std::move(kept);
+  if (has_gt) gt->world_from_cam = std::move(kept_gt);
+}
+
 // Keeps the camera frames named in `path` (their order stays the dataset's).
 void KeepListedImages(const std::string& path, Dataset* dataset) {
   std::map<std::string, size_t> index;
@@ -66,17 +86,8 @@ void KeepListedImages(const std::string& path, Dataset* dataset) {
     if (it == index.end()) throw FormatError(path + ": image " + name + " is not in the dataset " + dataset->root);
     keep[it->second] = true;
   }
-  std::vector<CameraFrame> kept;
-  std::vector<Rigid3d> kept_gt;
-  std::optional<GroundTruth>& gt = dataset->ground_truth;
-  for (size_t i = 0; i < keep.size(); ++i) {
-    if (!keep[i]) continue;
-    kept.push_back(dataset->camera_frames[i]);
-    if (gt && !gt->world_from_cam.empty()) kept_gt.push_back(gt->world_from_cam[i]);
-  }
-  if (kept.empty()) throw FormatError(path + ": lists no image");
-  dataset->camera_frames = std::move(kept);
-  if (gt && !gt->world_from_cam.empty()) gt->world_from_cam = std::move(kept_gt);
+  if (std::find(keep.begin(), keep.end(), true) == keep.end()) throw FormatError(path + ": lists no image");
+  KeepImages(dataset, [&](size_t i) { return keep[i]; });
 }
 
 }  // namespace
@@ -146,31 +157,32 @@ std::string DetectDatasetFormat(const std::string& dir) {
 
 void SelectFrames(const DatasetLoadOptions& options, Dataset* dataset) {
   if (!options.image_list.empty()) KeepListedImages(options.image_list, dataset);
-  std::vector<CameraFrame>& cameras = dataset->camera_frames;
-  const int n = static_cast<int>(cameras.size());
+  KeepImages(dataset, [](size_t) { return true; });  // shots numbered 0, 1, ... in time order
+  const std::vector<CameraFrame>& cameras = dataset->camera_frames;
+  // --frames and the keyframe test count shots (one image each for a one-camera rig) and look at
+  // the shot's first image (the rig's first camera where it has one).
+  std::vector<size_t> shot_image;
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    if (cameras[i].shot == shot_image.size()) shot_image.push_back(i);
+  }
+  const int n = static_cast<int>(shot_image.size());
   const int first = options.first_frame;
   const int last = options.last_frame < 0 ? n : std::min(options.last_frame, n);
   if (first >= last) {
     throw OptionError("--frames " + std::to_string(options.first_frame) + ":" + std::to_string(options.last_frame) +
                       " selects no frame of the " + std::to_string(n) + " camera frames");
   }
-  std::vector<size_t> kept;
-  for (int i = first; i < last; ++i) {
-    if (!kept.empty() && options.select_keyframes &&
-        !IsNewKeyframe(options, cameras[kept.back()].world_from_cam, cameras[i].world_from_cam)) {
+  std::vector<bool> keep_shot(shot_image.size(), false);
+  int last_kept = -1;
+  for (int k = first; k < last; ++k) {
+    if (last_kept >= 0 && options.select_keyframes &&
+        !IsNewKeyframe(options, cameras[shot_image[last_kept]].world_from_cam, cameras[shot_image[k]].world_from_cam)) {
       continue;
     }
-    kept.push_back(static_cast<size_t>(i));
+    keep_shot[k] = true;
+    last_kept = k;
   }
-  std::optional<GroundTruth>& gt = dataset->ground_truth;
-  std::vector<CameraFrame> new_cameras;
-  std::vector<Rigid3d> new_gt_cams;
-  for (size_t i : kept) {
-    new_cameras.push_back(cameras[i]);
-    if (gt && !gt->world_from_cam.empty()) new_gt_cams.push_back(gt->world_from_cam[i]);
-  }
-  cameras = std::move(new_cameras);
-  if (gt && !gt->world_from_cam.empty()) gt->world_from_cam = std::move(new_gt_cams);
+  KeepImages(dataset, [&](size_t i) { return keep_shot[dataset->camera_frames[i].shot]; });
   SelectLidarFrames(dataset);
 }
 
@@ -205,7 +217,7 @@ Dataset LoadDataset(const std::string& dir, const DatasetLoadOptions& options) {
   } else if (format == "fastlivo2") {
     dataset = ReadFastLivo2(dir);
   } else if (format == "kitti_raw") {
-    dataset = ReadKittiRaw(dir);
+    dataset = ReadKittiRaw(dir, options.kitti_cameras);
   } else if (format == "rosbag") {
     dataset = ReadRosbag(dir, options);  // selects the frames while it reads
   } else {
@@ -214,9 +226,13 @@ Dataset LoadDataset(const std::string& dir, const DatasetLoadOptions& options) {
   for (const std::string& file : {options.initial_poses, options.image_list}) {
     if (!file.empty()) dataset.outside_files.push_back(file);
   }
+  for (size_t k = 0; k < dataset.rig.cameras.size(); ++k) dataset.rig.cameras[k].camera.camera_id = static_cast<camera_t>(k + 1);
   if (dataset.lidar_frames.empty()) throw FormatError(dir + ": no LiDAR frames");
   if (dataset.camera_frames.empty()) throw FormatError(dir + ": no camera frames");
-  if (format != "rosbag") SelectFrames(options, &dataset);
+  if (format != "rosbag") {
+    SortImagesAndNumberShots(&dataset);
+    SelectFrames(options, &dataset);
+  }
   if (options.perturb_cameras_m > 0 || options.perturb_cameras_deg > 0) {
     for (CameraFrame& frame : dataset.camera_frames) {
       // Seeded by the image's name (FNV-1a), so a chunk's run draws the same error for an image

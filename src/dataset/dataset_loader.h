@@ -15,6 +15,7 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 #include "dataset/dataset.h"
 #include "dataset/rosbag_options.h"
@@ -28,6 +29,9 @@ struct DatasetLoadOptions {
   // rosbag: TUM poses replacing the pose topic (in the rig's pose_frame).
   std::string initial_poses;
   RosbagOptions rosbag;
+  // KITTI raw: the cameras of the rig (0-3; 2 and 3 are the colour pair). With several, image
+  // names are prefixed by their folder (image_02/0000000000.png).
+  std::vector<int> kitti_cameras = {2};
   // Camera frame range [first_frame, last_frame); last_frame < 0 means to the end.
   int first_frame = 0;
   int last_frame = -1;

@@ -110,17 +110,17 @@ Dataset ReadFastLivo2(const std::string& dir) {
       ReadTumFileWithCount(image_poses_path, images.size(), "images (.png/.jpg) in " + dir + "/all_image");
   CheckTimestampsIncrease(image_poses, image_poses_path);
   std::vector<std::string> paths = images;
-  if (HasDistortion(dataset.rig.camera)) {
-    const Camera pinhole = PinholeOf(dataset.rig.camera);
-    paths = UndistortOnce(dir, images, dataset.rig.camera, pinhole);
-    dataset.warnings.push_back("images undistorted from " + std::string(CameraModelName(dataset.rig.camera.model_id)) +
+  if (HasDistortion(dataset.rig.cameras[0].camera)) {
+    const Camera pinhole = PinholeOf(dataset.rig.cameras[0].camera);
+    paths = UndistortOnce(dir, images, dataset.rig.cameras[0].camera, pinhole);
+    dataset.warnings.push_back("images undistorted from " + std::string(CameraModelName(dataset.rig.cameras[0].camera.model_id)) +
                                " into " + dir + "/all_image_undistorted");
-    dataset.rig.camera = pinhole;
+    dataset.rig.cameras[0].camera = pinhole;
   }
   for (size_t i = 0; i < images.size(); ++i) {
     CheckNameTime(images[i], image_poses[i].timestamp, image_poses_path, i);
     CameraFrame frame;
-    frame.timestamp = image_poses[i].timestamp - dataset.rig.time_offset;
+    frame.timestamp = image_poses[i].timestamp - dataset.rig.cameras[0].time_offset;
     frame.name = fs::path(images[i]).filename().string();
     frame.image_path = paths[i];
     frame.world_from_cam = image_poses[i].world_from_sensor;

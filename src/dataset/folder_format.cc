@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -109,27 +110,62 @@ Rigid3d RigidFromYaml(const std::string& path, const YAML::Node& root, const std
   return Rigid3d::FromMatrix4d(matrix);
 }
 
-Rig RigFromYaml(const std::string& path, const YAML::Node& root) {
-  Rig rig;
-  const YAML::Node camera = Required(path, root, "camera");
-  CheckKeys(path, camera, {"model", "width", "height", "params"}, " in camera");
-  const std::string model = As<std::string>(path, Required(path, camera, "model"), "camera.model");
-  rig.camera.camera_id = 1;
-  rig.camera.model_id = CameraModelFromName(model);
-  if (rig.camera.model_id == CameraModelId::kInvalid) {
+Camera CameraFromYaml(const std::string& path, const YAML::Node& camera, const std::string& where) {
+  Camera c;
+  const std::string model = As<std::string>(path, Required(path, camera, "model"), where + ".model");
+  c.model_id = CameraModelFromName(model);
+  if (c.model_id == CameraModelId::kInvalid) {
     YamlFail(path, camera["model"], "unknown camera model '" + model +
                                         "' (expected SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL or OPENCV)");
   }
-  const long long width = As<long long>(path, Required(path, camera, "width"), "camera.width");
-  const long long height = As<long long>(path, Required(path, camera, "height"), "camera.height");
-  if (width <= 0 || height <= 0) YamlFail(path, camera, "camera width and height must be positive");
-  rig.camera.width = static_cast<uint64_t>(width);
-  rig.camera.height = static_cast<uint64_t>(height);
-  rig.camera.params = Numbers(path, Required(path, camera, "params"), "camera.params");
-  const std::string problem = rig.camera.Validate();
-  if (!problem.empty()) YamlFail(path, camera, "camera: " + problem);
-  rig.lidar_from_cam = RigidFromYaml(path, root, "lidar_from_cam");
-  if (root["time_offset"]) rig.time_offset = As<double>(path, root["time_offset"], "time_offset");
+  const long long width = As<long long>(path, Required(path, camera, "width"), where + ".width");
+  const long long height = As<long long>(path, Required(path, camera, "height"), where + ".height");
+  if (width <= 0 || height <= 0) YamlFail(path, camera, where + " width and height must be positive");
+  c.width = static_cast<uint64_t>(width);
+  c.height = static_cast<uint64_t>(height);
+  c.params = Numbers(path, Required(path, camera, "params"), where + ".params");
+  const std::string problem = c.Validate();
+  if (!problem.empty()) YamlFail(path, camera, where + ": " + problem);
+  return c;
+}
+
+// `camera:` + `lidar_from_cam` + `time_offset` (one camera), or `cameras:`, a list of
+// {name, model, width, height, params, lidar_from_cam, time_offset}.
+Rig RigFromYaml(const std::string& path, const YAML::Node& root) {
+  Rig rig;
+  if (root["cameras"]) {
+    for (const char* single : {"camera", "lidar_from_cam", "time_offset"}) {
+      if (root[single]) YamlFail(path, root[single], std::string(single) + " belongs inside each entry of cameras:");
+    }
+    const YAML::Node list = root["cameras"];
+    if (!list.IsSequence() || list.size() == 0) YamlFail(path, list, "cameras must be a non-empty list");
+    rig.cameras.clear();
+    std::set<std::string> names;
+    for (size_t k = 0; k < list.size(); ++k) {
+      const YAML::Node item = list[k];
+      const std::string where = "cameras[" + std::to_string(k) + "]";
+      if (!item.IsMap()) YamlFail(path, item, where + " must be a map");
+      CheckKeys(path, item, {"name", "model", "width", "height", "params", "lidar_from_cam", "time_offset"}, " in " + where);
+      RigCamera c;
+      c.name = As<std::string>(path, Required(path, item, "name"), where + ".name");
+      if (c.name.empty() || c.name.find_first_of("/\\ ") != std::string::npos) {
+        YamlFail(path, item["name"], where + ".name must be a folder name (no spaces or slashes)");
+      }
+      if (!names.insert(c.name).second) YamlFail(path, item["name"], "two cameras are named '" + c.name + "'");
+      c.camera = CameraFromYaml(path, item, where);
+      c.lidar_from_cam = RigidFromYaml(path, item, "lidar_from_cam");
+      if (item["time_offset"]) c.time_offset = As<double>(path, item["time_offset"], where + ".time_offset");
+      rig.cameras.push_back(c);
+    }
+  } else {
+    const YAML::Node camera = Required(path, root, "camera");
+    CheckKeys(path, camera, {"model", "width", "height", "params"}, " in camera");
+    RigCamera& c = rig.cameras.at(0);
+    c.camera = CameraFromYaml(path, camera, "camera");
+    c.lidar_from_cam = RigidFromYaml(path, root, "lidar_from_cam");
+    if (root["time_offset"]) c.time_offset = As<double>(path, root["time_offset"], "time_offset");
+  }
+  for (size_t k = 0; k < rig.cameras.size(); ++k) rig.cameras[k].camera.camera_id = static_cast<camera_t>(k + 1);
   return rig;
 }
 
@@ -137,13 +173,13 @@ Rig RigFromYaml(const std::string& path, const YAML::Node& root) {
 
 Rig ReadRigYaml(const std::string& path) {
   const YAML::Node root = LoadRigYaml(path);
-  CheckKeys(path, root, {"camera", "lidar_from_cam", "time_offset"}, "");
+  CheckKeys(path, root, {"camera", "cameras", "lidar_from_cam", "time_offset"}, "");
   return RigFromYaml(path, root);
 }
 
 RigWithPoseFrame ReadRigYamlWithPoseFrame(const std::string& path) {
   const YAML::Node root = LoadRigYaml(path);
-  CheckKeys(path, root, {"camera", "lidar_from_cam", "time_offset", "pose_frame", "lidar_from_imu"}, "");
+  CheckKeys(path, root, {"camera", "cameras", "lidar_from_cam", "time_offset", "pose_frame", "lidar_from_imu"}, "");
   RigWithPoseFrame result;
   result.rig = RigFromYaml(path, root);
   const std::string frame = root["pose_frame"] ? As<std::string>(path, root["pose_frame"], "pose_frame") : "lidar";
@@ -157,24 +193,45 @@ RigWithPoseFrame ReadRigYamlWithPoseFrame(const std::string& path) {
   return result;
 }
 
+namespace {
+
+void WriteCameraYaml(std::ostream& s, const RigCamera& c, const std::string& indent) {
+  s << indent << "model: " << CameraModelName(c.camera.model_id) << "\n"
+    << indent << "width: " << c.camera.width << "\n"
+    << indent << "height: " << c.camera.height << "\n"
+    << indent << "params: [";
+  for (size_t i = 0; i < c.camera.params.size(); ++i) s << (i ? ", " : "") << c.camera.params[i];
+  s << "]\n";
+}
+
+void WriteExtrinsicYaml(std::ostream& s, const RigCamera& c, const std::string& indent) {
+  s << indent << "# x_lidar = lidar_from_cam * x_cam, row-major 4x4\n" << indent << "lidar_from_cam:\n";
+  const Eigen::Matrix4d m = c.lidar_from_cam.ToMatrix4d();
+  for (int r = 0; r < 4; ++r) {
+    s << indent << "  - [" << m(r, 0) << ", " << m(r, 1) << ", " << m(r, 2) << ", " << m(r, 3) << "]\n";
+  }
+  s << indent << "# t_cam = t_lidar + time_offset (seconds)\n" << indent << "time_offset: " << c.time_offset << "\n";
+}
+
+}  // namespace
+
 void WriteRigYaml(const std::string& path, const Rig& rig) {
   AtomicFile file(path, false);
   std::ostream& s = file.stream();
   s << std::setprecision(17);
-  s << "# lvba rig: camera intrinsics (COLMAP model and parameter order), extrinsic, time offset\n"
-    << "camera:\n"
-    << "  model: " << CameraModelName(rig.camera.model_id) << "\n"
-    << "  width: " << rig.camera.width << "\n"
-    << "  height: " << rig.camera.height << "\n"
-    << "  params: [";
-  for (size_t i = 0; i < rig.camera.params.size(); ++i) s << (i ? ", " : "") << rig.camera.params[i];
-  s << "]\n"
-    << "# x_lidar = lidar_from_cam * x_cam, row-major 4x4\n"
-    << "lidar_from_cam:\n";
-  const Eigen::Matrix4d m = rig.lidar_from_cam.ToMatrix4d();
-  for (int r = 0; r < 4; ++r) s << "  - [" << m(r, 0) << ", " << m(r, 1) << ", " << m(r, 2) << ", " << m(r, 3) << "]\n";
-  s << "# t_cam = t_lidar + time_offset (seconds)\n"
-    << "time_offset: " << rig.time_offset << "\n";
+  s << "# lvba rig: camera intrinsics (COLMAP model and parameter order), extrinsic, time offset\n";
+  if (rig.cameras.size() == 1 && rig.cameras[0].name.empty()) {
+    s << "camera:\n";
+    WriteCameraYaml(s, rig.cameras[0], "  ");
+    WriteExtrinsicYaml(s, rig.cameras[0], "");
+  } else {
+    s << "cameras:\n";
+    for (const RigCamera& c : rig.cameras) {
+      s << "  - name: " << c.name << "\n";
+      WriteCameraYaml(s, c, "    ");
+      WriteExtrinsicYaml(s, c, "    ");
+    }
+  }
   file.Commit();
 }
 
@@ -209,16 +266,28 @@ Dataset ReadFolderDataset(const std::string& dir) {
   TextLineReader reader(images_path);
   std::set<std::string> names;
   std::string line;
+  const std::vector<RigCamera>& rig_cameras = dataset.rig.cameras;
+  std::vector<double> last_time(rig_cameras.size(), -std::numeric_limits<double>::infinity());
   while (reader.NextDataLine(&line)) {
     const std::vector<std::string> f = SplitFields(line);
     double t;
     if (f.size() != 2 || !ParseDouble(f[0], &t)) reader.Fail("expected 't name'");
     if (!names.insert(f[1]).second) reader.Fail("duplicate image name " + f[1]);
     CameraFrame frame;
-    frame.timestamp = t - dataset.rig.time_offset;
-    if (!dataset.camera_frames.empty() && !(frame.timestamp > dataset.camera_frames.back().timestamp)) {
-      reader.Fail("timestamps must increase strictly (" + f[0] + " does not)");
+    if (rig_cameras.size() > 1) {
+      // A rig of several cameras: the name's first folder says which camera took it.
+      const std::string folder = f[1].substr(0, f[1].find('/'));
+      const auto it = std::find_if(rig_cameras.begin(), rig_cameras.end(), [&](const RigCamera& c) { return c.name == folder; });
+      if (it == rig_cameras.end() || folder == f[1]) {
+        reader.Fail("image " + f[1] + " is not in a camera's folder (expected CAMERA/FILE with CAMERA one of the rig's names)");
+      }
+      frame.camera = static_cast<uint32_t>(it - rig_cameras.begin());
     }
+    frame.timestamp = t - rig_cameras[frame.camera].time_offset;
+    if (!(frame.timestamp > last_time[frame.camera])) {
+      reader.Fail("timestamps must increase strictly per camera (" + f[0] + " does not)");
+    }
+    last_time[frame.camera] = frame.timestamp;
     frame.name = f[1];
     frame.image_path = dir + "/camera/images/" + f[1];
     if (!fs::is_regular_file(frame.image_path)) reader.Fail("image file " + frame.image_path + " not found");
@@ -234,7 +303,7 @@ Dataset ReadFolderDataset(const std::string& dir) {
   } else {
     // No camera poses: the camera rides on the LiDAR trajectory (interpolated at the image time).
     for (CameraFrame& frame : dataset.camera_frames) {
-      frame.world_from_cam = InterpolatePose(lidar_poses, frame.timestamp) * dataset.rig.lidar_from_cam;
+      frame.world_from_cam = InterpolatePose(lidar_poses, frame.timestamp) * rig_cameras[frame.camera].lidar_from_cam;
     }
   }
 
@@ -262,6 +331,7 @@ Dataset ReadFolderDataset(const std::string& dir) {
     }
     dataset.ground_truth = gt;
   }
+  SortImagesAndNumberShots(&dataset);
   return dataset;
 }
 
@@ -278,11 +348,12 @@ void WriteFolderDataset(const std::string& dir, const Dataset& dataset) {
     AtomicFile file(dir + "/camera/images.txt", false);
     file.stream() << "# t name (camera clock; t_cam = t_lidar + time_offset)\n" << std::setprecision(17);
     for (const CameraFrame& f : dataset.camera_frames) {
-      file.stream() << f.timestamp + dataset.rig.time_offset << " " << f.name << "\n";
+      const double t_cam = f.timestamp + dataset.rig.cameras[f.camera].time_offset;
+      file.stream() << t_cam << " " << f.name << "\n";
       const std::string destination = dir + "/camera/images/" + f.name;
       fs::create_directories(fs::path(destination).parent_path());
       LinkInto(f.image_path, destination);
-      camera_poses.push_back({f.timestamp + dataset.rig.time_offset, f.world_from_cam});
+      camera_poses.push_back({t_cam, f.world_from_cam});
     }
     file.Commit();
   }
@@ -300,7 +371,7 @@ void WriteFolderDataset(const std::string& dir, const Dataset& dataset) {
   }
   if (!gt.world_from_cam.empty()) {
     write_poses(dir + "/gt/camera_poses.txt", gt.world_from_cam,
-                [&](size_t i) { return dataset.camera_frames[i].timestamp + dataset.rig.time_offset; });
+                [&](size_t i) { return dataset.camera_frames[i].timestamp + dataset.CameraOf(i).time_offset; });
   }
   AtomicFile file(dir + "/gt/exposures.txt", false);
   file.stream() << "# name exposure (relative; any common scale)\n" << std::setprecision(17);

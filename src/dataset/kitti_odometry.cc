@@ -41,7 +41,7 @@ Dataset ReadKittiOdometry(const std::string& sequence_dir_in, const std::string&
   const RectifiedProjection p2 = SplitProjection(calib.Get("P2", 12));
   const Rigid3d cam0_from_velo = calib.RigidFrom3x4("Tr");
   const Rigid3d cam2_from_cam0(Eigen::Quaterniond::Identity(), p2.offset_from_cam0);
-  dataset.rig.lidar_from_cam = (cam2_from_cam0 * cam0_from_velo).Inverse();
+  dataset.rig.cameras[0].lidar_from_cam = (cam2_from_cam0 * cam0_from_velo).Inverse();
 
   const std::vector<std::string> images = SortedFilesWithExtension(sequence_dir.string() + "/image_2", ".png");
   const std::vector<std::string> scans = SortedFilesWithExtension(sequence_dir.string() + "/velodyne", ".bin");
@@ -62,7 +62,7 @@ Dataset ReadKittiOdometry(const std::string& sequence_dir_in, const std::string&
                       std::to_string(images.size()) + " images and velodyne " + std::to_string(scans.size()) + " scans");
   }
   if (times.empty()) throw FormatError(sequence_dir.string() + ": empty sequence");
-  Camera& camera = dataset.rig.camera;
+  Camera& camera = dataset.rig.cameras[0].camera;
   camera.camera_id = 1;
   camera.model_id = CameraModelId::kPinhole;
   camera.params = {p2.fx, p2.fy, p2.cx, p2.cy};
@@ -90,7 +90,7 @@ Dataset ReadKittiOdometry(const std::string& sequence_dir_in, const std::string&
     GroundTruth gt;
     for (const Rigid3d& p : world_from_cam0) {
       gt.world_from_lidar.push_back(p * cam0_from_velo);
-      gt.world_from_cam.push_back(gt.world_from_lidar.back() * dataset.rig.lidar_from_cam);
+      gt.world_from_cam.push_back(gt.world_from_lidar.back() * dataset.rig.cameras[0].lidar_from_cam);
     }
     gt_world_from_lidar = gt.world_from_lidar;
     dataset.ground_truth = gt;
@@ -114,7 +114,7 @@ Dataset ReadKittiOdometry(const std::string& sequence_dir_in, const std::string&
     frame.timestamp = times[i];
     frame.name = fs::path(images[i]).filename().string();
     frame.image_path = images[i];
-    frame.world_from_cam = initial[i] * dataset.rig.lidar_from_cam;
+    frame.world_from_cam = initial[i] * dataset.rig.cameras[0].lidar_from_cam;
     dataset.camera_frames.push_back(frame);
   }
   return dataset;

@@ -1,6 +1,7 @@
 #include "dataset/kitti_raw.h"
 
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <iomanip>
@@ -63,7 +64,7 @@ Rigid3d OxtsToWorldFromImu(double lat, double lon, double alt, double roll, doub
   return Rigid3d(rotation, Eigen::Vector3d(tx, ty, alt));
 }
 
-Dataset ReadKittiRaw(const std::string& drive_dir_in) {
+Dataset ReadKittiRaw(const std::string& drive_dir_in, const std::vector<int>& cameras) {
   const std::string drive_dir = fs::path(drive_dir_in).lexically_normal().string();
   const std::string calib_dir = fs::path(drive_dir).parent_path().string();
   Dataset dataset;
@@ -76,21 +77,32 @@ Dataset ReadKittiRaw(const std::string& drive_dir_in) {
   for (const char* name : {"/calib_cam_to_cam.txt", "/calib_velo_to_cam.txt", "/calib_imu_to_velo.txt"}) {
     dataset.outside_files.push_back(calib_dir + name);
   }
-  const RectifiedProjection p2 = SplitProjection(cam_to_cam.Get("P_rect_02", 12));
-  const std::vector<double> size = cam_to_cam.Get("S_rect_02", 2);
-  Camera& camera = dataset.rig.camera;
-  camera.camera_id = 1;
-  camera.model_id = CameraModelId::kPinhole;
-  camera.width = static_cast<uint64_t>(size[0]);
-  camera.height = static_cast<uint64_t>(size[1]);
-  camera.params = {p2.fx, p2.fy, p2.cx, p2.cy};
+  if (cameras.empty()) throw OptionError("--cameras: name at least one of KITTI's cameras 0-3");
   const std::vector<double> r_rect = cam_to_cam.Get("R_rect_00", 9);
   Eigen::Matrix4d rect = Eigen::Matrix4d::Identity();
   rect.topLeftCorner<3, 3>() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r_rect.data());
-  // cam2 (rectified) <- cam0 (rectified) <- cam0 (unrectified) <- velodyne.
-  const Rigid3d cam2_from_cam0rect(Eigen::Quaterniond::Identity(), p2.offset_from_cam0);
-  const Rigid3d cam2_from_velo = cam2_from_cam0rect * Rigid3d::FromMatrix4d(rect) * velo_to_cam.RigidFromRT("R", "T");
-  dataset.rig.lidar_from_cam = cam2_from_velo.Inverse();
+  dataset.rig.cameras.clear();
+  for (int index : cameras) {
+    if (index < 0 || index > 3) throw OptionError("--cameras: KITTI's cameras are 0-3, not " + std::to_string(index));
+    char id[3];
+    std::snprintf(id, sizeof(id), "%02d", index);
+    const RectifiedProjection p = SplitProjection(cam_to_cam.Get(std::string("P_rect_") + id, 12));
+    const std::vector<double> size = cam_to_cam.Get(std::string("S_rect_") + id, 2);
+    RigCamera c;
+    c.name = std::string("image_") + id;
+    c.camera.camera_id = static_cast<camera_t>(dataset.rig.cameras.size() + 1);
+    c.camera.model_id = CameraModelId::kPinhole;
+    c.camera.width = static_cast<uint64_t>(size[0]);
+    c.camera.height = static_cast<uint64_t>(size[1]);
+    c.camera.params = {p.fx, p.fy, p.cx, p.cy};
+    // camN (rectified) <- cam0 (rectified) <- cam0 (unrectified) <- velodyne.
+    const Rigid3d cam_from_cam0rect(Eigen::Quaterniond::Identity(), p.offset_from_cam0);
+    c.lidar_from_cam = (cam_from_cam0rect * Rigid3d::FromMatrix4d(rect) * velo_to_cam.RigidFromRT("R", "T")).Inverse();
+    for (const RigCamera& other : dataset.rig.cameras) {
+      if (other.name == c.name) throw OptionError("--cameras: camera " + std::to_string(index) + " named twice");
+    }
+    dataset.rig.cameras.push_back(c);
+  }
   const Rigid3d imu_from_velo = imu_to_velo.RigidFromRT("R", "T").Inverse();
 
   // OXTS poses, re-anchored so the first IMU pose is the world origin.
@@ -151,17 +163,24 @@ Dataset ReadKittiRaw(const std::string& drive_dir_in) {
     dataset.lidar_frames.push_back(frame);
   }
 
-  const std::vector<double> image_times = ReadTimestamps(drive_dir + "/image_02/timestamps.txt");
-  const std::vector<std::string> images = SortedFilesWithExtension(drive_dir + "/image_02/data", ".png");
-  CheckCount(drive_dir + "/image_02/timestamps.txt", image_times.size(), drive_dir + "/image_02/data", images.size());
-  for (size_t i = 0; i < images.size(); ++i) {
-    CameraFrame frame;
-    frame.timestamp = image_times[i];
-    frame.name = fs::path(images[i]).filename().string();
-    frame.image_path = images[i];
-    frame.world_from_cam = InterpolatePose(world_from_imu, image_times[i]) * imu_from_velo * dataset.rig.lidar_from_cam;
-    dataset.camera_frames.push_back(frame);
+  const bool prefix = dataset.rig.cameras.size() > 1;  // unique names relative to the drive folder
+  for (uint32_t k = 0; k < dataset.rig.cameras.size(); ++k) {
+    const RigCamera& c = dataset.rig.cameras[k];
+    const std::string folder = drive_dir + "/" + c.name;
+    const std::vector<double> image_times = ReadTimestamps(folder + "/timestamps.txt");
+    const std::vector<std::string> images = SortedFilesWithExtension(folder + "/data", ".png");
+    CheckCount(folder + "/timestamps.txt", image_times.size(), folder + "/data", images.size());
+    for (size_t i = 0; i < images.size(); ++i) {
+      CameraFrame frame;
+      frame.timestamp = image_times[i];
+      frame.name = (prefix ? c.name + "/" : std::string()) + fs::path(images[i]).filename().string();
+      frame.image_path = images[i];
+      frame.world_from_cam = InterpolatePose(world_from_imu, image_times[i]) * imu_from_velo * c.lidar_from_cam;
+      frame.camera = k;
+      dataset.camera_frames.push_back(frame);
+    }
   }
+  SortImagesAndNumberShots(&dataset);
   return dataset;
 }
 

@@ -337,7 +337,7 @@ class BagUnpacker {
     // Images first: a scan is ready no earlier than the images before it in time.
     while (!pending_images_.empty()) {
       PendingImage& image = pending_images_.front();
-      const double t = image.stamp.toSec() - rig_.rig.time_offset;
+      const double t = image.stamp.toSec() - rig_.rig.cameras[0].time_offset;
       if (!ended_ && !track_.Reaches(t)) break;
       DecideImage(image, t);
       pending_images_.pop_front();
@@ -357,7 +357,7 @@ class BagUnpacker {
     }
     const std::string where = Where(image_topic_, image.stamp.toSec());
     track_.CheckNoGap(t, "the image");
-    const Rigid3d world_from_cam = track_.At(t) * rig_.rig.lidar_from_cam;
+    const Rigid3d world_from_cam = track_.At(t) * rig_.rig.cameras[0].lidar_from_cam;
     const std::vector<CameraFrame>& kept = dataset_->camera_frames;
     if (options_.select_keyframes && !kept.empty() && !IsNewKeyframe(options_, kept.back().world_from_cam, world_from_cam)) {
       return;

@@ -29,8 +29,28 @@ nlohmann::json StatsJson(const ErrorStats& s) {
 }
 
 nlohmann::json SummaryObject(const EvaluationResult& r) {
-  return {{"psnr", Number(r.psnr)}, {"ssim", Number(r.ssim)}, {"coverage", Number(r.coverage)},
-          {"n_images", r.images.size()}};
+  nlohmann::json j = {{"psnr", Number(r.psnr)}, {"ssim", Number(r.ssim)}, {"coverage", Number(r.coverage)},
+                      {"n_images", r.images.size()}};
+  if (!r.cameras.empty()) {
+    j["cameras"] = nlohmann::json::array();
+    for (const CameraEvaluation& c : r.cameras) {
+      j["cameras"].push_back({{"name", c.name}, {"psnr", Number(c.psnr)}, {"ssim", Number(c.ssim)},
+                              {"coverage", Number(c.coverage)}, {"n_images", c.images}});
+    }
+  }
+  return j;
+}
+
+// Means over the images with any coverage; `camera` < 0 takes every image.
+void MeanOf(const std::vector<ImageEvaluation>& images, int camera, double* psnr, double* ssim, double* coverage) {
+  size_t counted = 0;
+  *psnr = *ssim = *coverage = 0;
+  for (const ImageEvaluation& e : images) {
+    if ((camera >= 0 && e.camera != uint32_t(camera)) || !(e.coverage > 0) || !std::isfinite(e.psnr)) continue;
+    *psnr += e.psnr, *ssim += e.ssim, *coverage += e.coverage;
+    ++counted;
+  }
+  if (counted > 0) *psnr /= counted, *ssim /= counted, *coverage /= counted;
 }
 
 nlohmann::json ProtocolObject(const EvaluationResult& r) {
@@ -56,7 +76,7 @@ std::string EvaluationOptions::Check() const {
 EvaluationInput InputFromDataset(const Dataset& dataset) {
   EvaluationInput input;
   input.dataset = &dataset;
-  input.camera = dataset.rig.camera;
+  for (const RigCamera& c : dataset.rig.cameras) input.cameras.push_back(c.camera);
   for (const CameraFrame& f : dataset.camera_frames) input.world_from_cam.push_back(f.world_from_cam);
   input.exposures.assign(dataset.camera_frames.size(), 1.0);
   input.evaluated.assign(dataset.camera_frames.size(), true);
@@ -67,14 +87,20 @@ EvaluationInput InputFromDataset(const Dataset& dataset) {
 void ApplyModel(const Reconstruction& model, const std::string& model_dir, EvaluationInput* input) {
   const Dataset& d = *input->dataset;
   size_t matched = 0;
-  const Camera* camera = nullptr;
+  std::vector<const Camera*> model_camera(d.rig.cameras.size(), nullptr);  // per rig camera
   for (size_t i = 0; i < d.camera_frames.size(); ++i) {
     const Image* image = model.FindImageWithName(d.camera_frames[i].name);
     input->evaluated[i] = image != nullptr;
     if (image == nullptr) continue;
     input->world_from_cam[i] = image->cam_from_world.Inverse();
     input->exposures[i] = image->exposure;
-    camera = &model.GetCamera(image->camera_id);
+    const Camera* camera = &model.GetCamera(image->camera_id);
+    const Camera*& seen = model_camera[d.camera_frames[i].camera];
+    if (seen != nullptr && seen != camera) {
+      throw FormatError(model_dir + ": image " + image->name + " has camera " + std::to_string(camera->camera_id) +
+                        " but other images of its rig camera have camera " + std::to_string(seen->camera_id));
+    }
+    seen = camera;
     ++matched;
   }
   if (matched == 0) {
@@ -83,17 +109,22 @@ void ApplyModel(const Reconstruction& model, const std::string& model_dir, Evalu
                       (model.Images().empty() ? std::string("") : model.Images().begin()->second.name) + "' vs '" +
                       d.camera_frames.front().name + "')");
   }
-  if (camera->width != d.rig.camera.width || camera->height != d.rig.camera.height) {
-    throw FormatError(model_dir + ": image size mismatch: the model's camera is " + std::to_string(camera->width) +
-                      "x" + std::to_string(camera->height) + " but the dataset's images are " +
-                      std::to_string(d.rig.camera.width) + "x" + std::to_string(d.rig.camera.height));
+  for (size_t k = 0; k < d.rig.cameras.size(); ++k) {
+    const Camera* camera = model_camera[k];
+    if (camera == nullptr) continue;
+    const Camera& own = d.rig.cameras[k].camera;
+    if (camera->width != own.width || camera->height != own.height) {
+      throw FormatError(model_dir + ": image size mismatch: the model's camera " + std::to_string(camera->camera_id) +
+                        " is " + std::to_string(camera->width) + "x" + std::to_string(camera->height) +
+                        " but the dataset's images are " + std::to_string(own.width) + "x" + std::to_string(own.height));
+    }
+    // lvba's own model of a distorted rig describes the undistorted copies in OUT/images
+    // (pipeline/trainer_outputs.h); the dataset's images are the distorted originals.
+    const Camera undistorted = PinholeOf(own);
+    const bool own_undistorted =
+        !IsPinhole(own) && camera->model_id == undistorted.model_id && camera->params == undistorted.params;
+    input->cameras[k] = own_undistorted ? own : *camera;
   }
-  // lvba's own model of a distorted rig describes the undistorted copies in OUT/images
-  // (pipeline/trainer_outputs.h); the dataset's images are the distorted originals.
-  const Camera undistorted = PinholeOf(d.rig.camera);
-  const bool own_undistorted = !IsPinhole(d.rig.camera) && camera->model_id == undistorted.model_id &&
-                               camera->params == undistorted.params;
-  input->camera = own_undistorted ? d.rig.camera : *camera;
 }
 
 void ApplyExposures(const std::map<std::string, double>& exposures, const std::string& path, EvaluationInput* input) {
@@ -120,7 +151,12 @@ void ApplyLidarPoses(const std::string& tum_path, EvaluationInput* input) {
 
 void ApplyCameraPoses(const std::string& tum_path, EvaluationInput* input) {
   std::vector<double> times;
-  for (const CameraFrame& f : input->dataset->camera_frames) times.push_back(f.timestamp + input->dataset->rig.time_offset);
+  const Dataset& d = *input->dataset;
+  if (d.rig.cameras.size() > 1) {
+    throw OptionError(tum_path + ": TUM camera poses are matched by time, which cannot tell a rig's cameras apart; "
+                      "evaluate a COLMAP model (--model) instead");
+  }
+  for (const CameraFrame& f : d.camera_frames) times.push_back(f.timestamp + d.rig.cameras[0].time_offset);
   input->world_from_cam = PosesAtTimes(tum_path, times, "camera frame");
 }
 
@@ -151,9 +187,11 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
     const size_t i = frames[k];
     const ImageRgb8 raw = ReadImageRgb8(d.camera_frames[i].image_path);
     const RenderedImage rendered =
-        RenderRadianceMap(map, input.camera, input.world_from_cam[i].Inverse(), input.exposures[i], options.render);
+        RenderRadianceMap(map, input.cameras.at(d.camera_frames[i].camera), input.world_from_cam[i].Inverse(),
+                          input.exposures[i], options.render);
     ImageEvaluation& e = result.images[k];
     e.name = d.camera_frames[i].name;
+    e.camera = d.camera_frames[i].camera;
     e.coverage = rendered.Coverage();
     e.psnr = MaskedPsnr(rendered.image, raw, rendered.valid);
     e.ssim = MaskedSsim(rendered.image, raw, rendered.valid);
@@ -163,13 +201,16 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
     progress.Tick();
   }
   result.render_seconds = Seconds(start);
-  size_t counted = 0;
-  for (const ImageEvaluation& e : result.images) {
-    if (!(e.coverage > 0) || !std::isfinite(e.psnr)) continue;
-    result.psnr += e.psnr, result.ssim += e.ssim, result.coverage += e.coverage;
-    ++counted;
+  MeanOf(result.images, -1, &result.psnr, &result.ssim, &result.coverage);
+  if (d.rig.cameras.size() > 1) {
+    for (size_t c = 0; c < d.rig.cameras.size(); ++c) {
+      CameraEvaluation camera;
+      camera.name = d.rig.cameras[c].name;
+      for (const ImageEvaluation& e : result.images) camera.images += e.camera == c ? 1 : 0;
+      MeanOf(result.images, static_cast<int>(c), &camera.psnr, &camera.ssim, &camera.coverage);
+      result.cameras.push_back(camera);
+    }
   }
-  if (counted > 0) result.psnr /= counted, result.ssim /= counted, result.coverage /= counted;
 
   if (d.ground_truth && d.ground_truth->world_from_cam.size() == d.camera_frames.size()) {
     std::vector<Rigid3d> est, gt;

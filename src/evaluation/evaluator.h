@@ -20,7 +20,7 @@ namespace lvba {
 
 struct EvaluationInput {
   const Dataset* dataset = nullptr;
-  Camera camera;                          // intrinsics to render with
+  std::vector<Camera> cameras;            // intrinsics to render with, per rig camera
   std::vector<Rigid3d> world_from_cam;    // per dataset camera frame
   std::vector<double> exposures;          // per dataset camera frame
   std::vector<bool> evaluated;            // camera frames to evaluate (and colour the map)
@@ -52,11 +52,20 @@ struct EvaluationOptions {
 struct ImageEvaluation {
   std::string name;
   double psnr = 0, ssim = 0, coverage = 0;
+  uint32_t camera = 0;  // rig camera index
+};
+
+// The means over one rig camera's images (a rig of several cameras).
+struct CameraEvaluation {
+  std::string name;
+  double psnr = 0, ssim = 0, coverage = 0;
+  size_t images = 0;
 };
 
 struct EvaluationResult {
   std::vector<ImageEvaluation> images;
   double psnr = 0, ssim = 0, coverage = 0;  // means over images with any coverage
+  std::vector<CameraEvaluation> cameras;    // per rig camera, when the rig has several
   size_t map_points = 0;
   std::optional<PoseErrors> pose_errors;
   std::optional<ErrorStats> exposure_errors;
@@ -71,7 +80,8 @@ struct EvaluationResult {
 
 EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions& options);
 
-// report.json: {"summary": {psnr, ssim, coverage, n_images}, "protocol": {render, voxel_size_m,
+// report.json: {"summary": {psnr, ssim, coverage, n_images, cameras: [{name, psnr, ssim, coverage,
+// n_images}] for a rig of several cameras}, "protocol": {render, voxel_size_m,
 // min_depth_m, min_range_m, max_range_m (null: no limit), max_splat_px (splat only)}, "images": [...], "map": {...},
 // "pose_errors": {...}, "exposure_errors": {...}, "timings": {...}}. Non-finite numbers are null.
 void WriteEvaluationReport(const std::string& path, const EvaluationResult& result);

@@ -39,17 +39,26 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
   for (size_t i = 0; i < dataset.camera_frames.size(); ++i) {
     if (use_camera[i]) cameras.push_back(i);
   }
-  const Camera& camera = dataset.rig.camera;
   const int n = static_cast<int>(dataset.lidar_frames.size());
   std::vector<std::vector<ColouredPoint>> per_scan(n);
   Progress progress("eval: colourise scans", n);
 #pragma omp parallel for schedule(dynamic, 1)
   for (int s = 0; s < n; ++s) {
     const LidarFrame& frame = dataset.lidar_frames[s];
-    const size_t c = cameras[NearestInTime(cameras, frame.timestamp,
-                                           [&](size_t i) { return dataset.camera_frames[i].timestamp; })];
-    const ImageRgb8 image = ReadImageRgb8(dataset.camera_frames[c].image_path);
-    const Rigid3d cam_from_lidar = world_from_cam[c].Inverse() * world_from_lidar[s];
+    // The nearest shot's images (one per rig camera); a point takes its colour from the first
+    // camera, in rig order, whose image it falls in.
+    const size_t nearest = NearestInTime(cameras, frame.timestamp, [&](size_t i) { return dataset.camera_frames[i].timestamp; });
+    std::vector<size_t> shot;
+    for (size_t i : cameras) {
+      if (dataset.camera_frames[i].shot == dataset.camera_frames[cameras[nearest]].shot) shot.push_back(i);
+    }
+    std::sort(shot.begin(), shot.end(), [&](size_t a, size_t b) { return dataset.camera_frames[a].camera < dataset.camera_frames[b].camera; });
+    std::vector<ImageRgb8> images;
+    std::vector<Rigid3d> cam_from_lidar;
+    for (size_t c : shot) {
+      images.push_back(ReadImageRgb8(dataset.camera_frames[c].image_path));
+      cam_from_lidar.push_back(world_from_cam[c].Inverse() * world_from_lidar[s]);
+    }
     const Scan scan = ReadFrameScan(frame).points;
     std::vector<ColouredPoint>& out = per_scan[s];
     const double min_range2 = options.min_range * options.min_range;
@@ -57,11 +66,16 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
     for (const LidarPoint& p : scan) {
       const double range2 = p.Position().squaredNorm();
       if (range2 < min_range2 || range2 > max_range2) continue;
-      const Eigen::Vector3d pc = cam_from_lidar * p.Position();
-      if (pc.z() < options.min_depth) continue;
-      const Eigen::Vector2d px = camera.ImgFromCam(pc);
       Eigen::Vector3f rgb;
-      if (!SampleBilinear(image, px.x(), px.y(), &rgb)) continue;
+      size_t seen = shot.size();
+      for (size_t k = 0; k < shot.size() && seen == shot.size(); ++k) {
+        const Eigen::Vector3d pc = cam_from_lidar[k] * p.Position();
+        if (pc.z() < options.min_depth) continue;
+        const Eigen::Vector2d px = dataset.CameraOf(shot[k]).camera.ImgFromCam(pc);
+        if (SampleBilinear(images[k], px.x(), px.y(), &rgb)) seen = k;
+      }
+      if (seen == shot.size()) continue;
+      const size_t c = shot[seen];
       const Eigen::Vector3d world = world_from_lidar[s] * p.Position();
       const VoxelKey key = VoxelKeyOf(world, options.voxel_size);
       out.push_back({key, static_cast<int>(VoxelKeyHash()(key) % kShards), world, rgb.cast<double>() / exposures[c]});

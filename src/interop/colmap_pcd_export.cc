@@ -118,6 +118,10 @@ ColmapPcdExportSummary ExportColmapPcd(const Dataset& d, const std::vector<Rigid
                                        bool overwrite) {
   const std::string problem = o.Check();
   if (!problem.empty()) throw OptionError(problem);
+  if (d.rig.cameras.size() > 1) {
+    throw OptionError("export-colmap-pcd: Colmap-PCD takes one camera (its feature extractor runs with single_camera 1); "
+                      "export one camera of the rig (e.g. --cameras 2)");
+  }
   AtomicDirectory out(out_dir, {"export-colmap-pcd", overwrite, DatasetInputPaths(d)});
   const Rigid3d map_from_world = ColmapPcdMapFromWorld(d);
   const std::vector<MapPoint> points = VoxelCentroids(d, world_from_lidar, o);
@@ -134,10 +138,10 @@ ColmapPcdExportSummary ExportColmapPcd(const Dataset& d, const std::vector<Rigid
     fs::create_symlink(fs::absolute(f.image_path), link, ec);
     if (ec) throw IoError(link.string() + ": cannot link to " + f.image_path + " (" + ec.message() + ")");
   }
-  const Eigen::Matrix3d k = d.rig.camera.CalibrationMatrix();
+  const Eigen::Matrix3d k = d.rig.cameras[0].camera.CalibrationMatrix();
   {
     AtomicFile file(out.path() + "/camera.txt", false);
-    file.stream() << std::setprecision(17) << "OPENCV " << d.rig.camera.width << " " << d.rig.camera.height << " "
+    file.stream() << std::setprecision(17) << "OPENCV " << d.rig.cameras[0].camera.width << " " << d.rig.cameras[0].camera.height << " "
                   << k(0, 0) << " " << k(1, 1) << " " << k(0, 2) << " " << k(1, 2) << " 0 0 0 0\n";
     file.Commit();
   }

@@ -9,7 +9,7 @@
 //   OUT/mapper_options.txt   --Mapper.init_image_id1 1 and _id2 2 (the init pose is id1's), then
 //                            --Mapper.init_image_x/y/z (m) and _roll/_pitch/_yaw (deg) of the
 //                            first image, one option per line, for the mapper command line
-//   OUT/map_from_world.txt   the rotation from our world frame, row-major 4x4 (import recomputes it)
+//   OUT/map_from_world.txt   the map frame from our world frame, row-major 4x4 (import recomputes it)
 
 #include <string>
 #include <vector>

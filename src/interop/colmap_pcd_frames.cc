@@ -13,20 +13,16 @@ Eigen::Matrix3d ColmapPcdInternalFromMap() {
 }
 
 Rigid3d ColmapPcdMapFromWorld(const Dataset& d) {
-  // Camera y points down in the image: its world direction, averaged, is "down".
-  Eigen::Vector3d up = Eigen::Vector3d::Zero();
-  for (const CameraFrame& f : d.camera_frames) up -= f.world_from_cam.rotation * Eigen::Vector3d::UnitY();
-  up = up.norm() > 1e-9 ? Eigen::Vector3d(up.normalized()) : Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d forward = d.camera_frames.empty() ? Eigen::Vector3d::UnitX()
-                                                    : Eigen::Vector3d(d.camera_frames[0].world_from_cam.rotation * Eigen::Vector3d::UnitZ());
-  forward -= forward.dot(up) * up;
-  if (forward.norm() < 1e-6) forward = up.unitOrthogonal();
-  forward.normalize();
-  Eigen::Matrix3d world_from_map;
-  world_from_map.col(0) = forward;
-  world_from_map.col(1) = up.cross(forward);
-  world_from_map.col(2) = up;
-  return Rigid3d(Eigen::Quaterniond(world_from_map.transpose()).normalized(), Eigen::Vector3d::Zero());
+  if (d.camera_frames.empty()) return Rigid3d();
+  // The first camera's body frame (x its view, y left, z its up), so that image 1 starts at the
+  // map origin with all angles zero. Colmap-PCD's pair initialisation needs exactly that: it puts
+  // the first pair's points where each feature's ray *from the internal origin* meets its map
+  // plane (src/lidar/pcd_projection.cc, the PcdProj::SetNewImage overload that fills pt_xyzs,
+  // called by IncrementalMapper::RegisterInitialImagePairByDepthProj), without image 1's pose. A
+  // first camera elsewhere puts those points off by its offset, the first global BA filters them
+  // all and the mapper gives up (seen on KITTI with the camera 1.3 m from a level map's origin).
+  const Rigid3d cam_from_body(Eigen::Quaterniond(ColmapPcdInternalFromMap()), Eigen::Vector3d::Zero());
+  return (d.camera_frames.front().world_from_cam * cam_from_body).Inverse();
 }
 
 Eigen::Matrix3d RotationFromRollPitchYaw(const RollPitchYaw& a) {

@@ -1,9 +1,9 @@
 #pragma once
 // The frames Colmap-PCD (a COLMAP 3.8 fork that registers images against a LiDAR map) works in,
 // and how ours map onto them. Measured on Colmap-PCD 9cd7d9b (docs/interop.md):
-//   map frame       its LiDAR map (map.ply) and init pose: x front, y left, z up. We use our world
-//                   frame turned so: z along the mean camera up direction, x along the first
-//                   camera's view projected level (map_from_world, a rotation only).
+//   map frame       its LiDAR map (map.ply) and init pose: x front, y left, z up. We use the
+//                   first camera's body frame (below), so image 1's init pose is all zero: its
+//                   pair initialisation assumes image 1 at the origin (ColmapPcdMapFromWorld).
 //   internal frame  its COLMAP model's world frame: x_int = -y_map, y_int = -z_map, z_int = x_map.
 //   body frame      a camera's orientation as Colmap-PCD prints it (init pose, pose.ply): x front,
 //                   y left, z up; R_map_from_body = Rz(yaw) Ry(pitch) Rx(roll); all zero is a
@@ -20,8 +20,8 @@ namespace lvba {
 // int_from_map (also the camera's cam_from_body with the axes named alike).
 Eigen::Matrix3d ColmapPcdInternalFromMap();
 
-// The map frame of a dataset (rotation only, see above). Deterministic, so export and import
-// agree without a side file.
+// The map frame of a dataset (the first camera's body frame, see above). Deterministic, so export
+// and import agree without a side file.
 Rigid3d ColmapPcdMapFromWorld(const Dataset& dataset);
 
 struct RollPitchYaw {

@@ -13,7 +13,7 @@ namespace {
 
 Reconstruction EmptyModel(const Dataset& d) {
   Reconstruction model;
-  Camera camera = d.rig.camera;
+  Camera camera = d.rig.cameras[0].camera;
   camera.camera_id = 1;
   model.AddCamera(camera);
   return model;

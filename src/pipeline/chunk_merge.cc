@@ -140,18 +140,16 @@ MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vec
   }
 
   // Scene points of the owned reference frames, re-observed with the merged poses.
-  Camera camera = d.rig.camera;
+  for (const RigCamera& c : d.rig.cameras) merged.scene.AddCamera(c.camera);
   for (size_t i = 0; i < n; ++i) {
     Image image;
     image.image_id = static_cast<image_t>(i);
     image.name = d.camera_frames[i].name;
-    image.camera_id = 1;
+    image.camera_id = d.CameraOf(i).camera.camera_id;
     image.cam_from_world = merged.world_from_cam[i].Inverse();
     image.exposure = merged.exposures[i];
     merged.scene.AddImage(image);
   }
-  camera.camera_id = 1;
-  merged.scene.AddCamera(camera);
   for (size_t k = 0; k < runs.size(); ++k) {
     const Rigid3d& a = merged.chunks[k].merged_from_chunk;
     for (const auto& [pid, point] : runs[k].model.Points3D()) {
@@ -166,7 +164,7 @@ MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vec
         const image_t frame = static_cast<image_t>(runs[k].frame_of_image.at(el.image_id));
         Image& image = merged.scene.GetImage(frame);
         Point2D p2;
-        p2.xy = camera.ImgFromCam(image.cam_from_world * p.xyz);
+        p2.xy = merged.scene.GetCamera(image.camera_id).ImgFromCam(image.cam_from_world * p.xyz);
         p.track.push_back({frame, static_cast<point2D_t>(image.points2D.size())});
         image.points2D.push_back(p2);
       }

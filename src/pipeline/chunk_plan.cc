@@ -23,6 +23,11 @@ std::string ChunkPlanOptions::Check() const {
 ChunkPlan PlanChunks(const Dataset& dataset, const ChunkPlanOptions& options) {
   const std::string problem = options.Check();
   if (!problem.empty()) throw OptionError(problem);
+  if (dataset.rig.cameras.size() > 1) {
+    // Chunks count images and the merge aligns one camera's track; a rig's shots would split.
+    throw OptionError("chunked runs take a one-camera rig; this one has " + std::to_string(dataset.rig.cameras.size()) +
+                      " cameras (run it whole, or one camera at a time)");
+  }
   ChunkPlan plan;
   plan.dataset = std::filesystem::absolute(dataset.root).lexically_normal().string();
   plan.format = dataset.format;

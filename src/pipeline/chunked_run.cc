@@ -66,14 +66,17 @@ void AddChunkReport(const std::string& run_dir, size_t k, RunResult* result) {
 // their size and time, poses) and the rig. A changed input invalidates every kept chunk.
 std::string DatasetListing(const Dataset& d) {
   std::ostringstream s;
-  s << std::setprecision(17) << d.root << " " << d.format << "\n" << d.rig.camera.width << " " << d.rig.camera.height;
-  for (double p : d.rig.camera.params) s << " " << p;
+  s << std::setprecision(17) << d.root << " " << d.format << "\n";
   const auto pose = [&](const Rigid3d& r) {
     s << " " << r.rotation.w() << " " << r.rotation.x() << " " << r.rotation.y() << " " << r.rotation.z() << " "
       << r.translation.transpose();
   };
-  pose(d.rig.lidar_from_cam);
-  s << " " << d.rig.time_offset << "\n";
+  for (const RigCamera& c : d.rig.cameras) {
+    s << c.name << " " << c.camera.width << " " << c.camera.height;
+    for (double p : c.camera.params) s << " " << p;
+    pose(c.lidar_from_cam);
+    s << " " << c.time_offset << "\n";
+  }
   const auto file = [&](const std::string& path) {
     std::error_code ec;
     s << " " << path << " " << fs::file_size(path, ec) << " " << fs::last_write_time(path, ec).time_since_epoch().count();

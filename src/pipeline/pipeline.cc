@@ -89,7 +89,8 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
     result.photometric_redundancy = visual->ba.noise.redundancy;
     result.flagged_frames = visual->ba.flagged_frames;
     result.extrinsic_correction = visual->ba.prior_correction;
-    result.refined_lidar_from_cam = d.rig.lidar_from_cam * visual->ba.prior_correction.Inverse();
+    // One correction D for every image, so with several cameras it is the first camera's.
+    result.refined_lidar_from_cam = d.rig.cameras[0].lidar_from_cam * visual->ba.prior_correction.Inverse();
     result.extrinsic_correction_covariance = visual->ba.correction_covariance;
     result.extrinsic_correction_chi2 = visual->ba.correction_chi2;
     result.extrinsic_correction_held = visual->ba.correction_held;

@@ -100,6 +100,11 @@ void WriteHtmlReport(const std::string& path, const RunResult& r, const std::str
   row("SSIM", [](const EvaluationResult& e) { return Number(e.ssim, 4); });
   row("coverage", [](const EvaluationResult& e) { return Number(e.coverage, 3); });
   row("images", [](const EvaluationResult& e) { return std::to_string(e.images.size()); });
+  for (size_t c = 0; r.final && c < r.final->cameras.size(); ++c) {
+    row("PSNR (dB), camera " + Escape(r.final->cameras[c].name), [c](const EvaluationResult& e) {
+      return c < e.cameras.size() ? Number(e.cameras[c].psnr, 2) : std::string("-");
+    });
+  }
   if (r.final && r.final->pose_errors) {
     row("camera error raw, median (cm)", [](const EvaluationResult& e) {
       return e.pose_errors ? Number(100 * e.pose_errors->translation_raw.median, 2) : std::string("-");

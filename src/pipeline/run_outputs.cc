@@ -59,19 +59,20 @@ void ColourPoints3D(const Dataset& d, const std::vector<double>& exposures, Reco
 Reconstruction BuildExportModel(const RunProducts& p) {
   const Dataset& d = *p.dataset;
   Reconstruction model;
-  Camera camera = d.rig.camera;
-  camera.camera_id = 1;
-  // Trainers read images/ as a PINHOLE camera (trainer_outputs.h): the model then describes those
-  // images, its 2D points carried through the undistortion too (below, after the colours are
-  // taken from the source images at the distorted coordinates).
-  const bool undistort = p.trainer.images && !IsPinhole(camera);
-  const Camera pinhole = PinholeOf(camera);
-  model.AddCamera(undistort ? pinhole : camera);
+  // One model camera per rig camera (id = index + 1). Trainers read images/ as PINHOLE cameras
+  // (trainer_outputs.h): the model then describes those images, its 2D points carried through the
+  // undistortion too (below, after the colours are taken from the source images at the distorted
+  // coordinates).
+  const bool undistort_any = p.trainer.images;
+  for (const RigCamera& rig_camera : d.rig.cameras) {
+    const Camera& camera = rig_camera.camera;
+    model.AddCamera(undistort_any && !IsPinhole(camera) ? PinholeOf(camera) : camera);
+  }
   for (size_t i = 0; i < d.camera_frames.size(); ++i) {
     Image image;
     image.image_id = static_cast<image_t>(i + 1);
     image.name = d.camera_frames[i].name;
-    image.camera_id = 1;
+    image.camera_id = d.CameraOf(i).camera.camera_id;
     image.cam_from_world = p.world_from_cam[i].Inverse();
     image.exposure = p.exposures[i];
     if (p.scene != nullptr && p.scene->ExistsImage(static_cast<image_t>(i))) {
@@ -91,35 +92,52 @@ Reconstruction BuildExportModel(const RunProducts& p) {
     }
     if (p.colour_points3D) ColourPoints3D(d, p.exposures, &model);
   }
-  if (undistort) {
-    for (const auto& [id, image] : model.Images()) {
-      for (Point2D& point : model.GetImage(id).points2D) point.xy = pinhole.ImgFromCam(camera.CamFromImg(point.xy));
-    }
+  for (const auto& [id, image] : model.Images()) {
+    const Camera& source = d.CameraOf(id - 1).camera;
+    const Camera& target = model.GetCamera(image.camera_id);
+    if (target.model_id == source.model_id) continue;
+    for (Point2D& point : model.GetImage(id).points2D) point.xy = target.ImgFromCam(source.CamFromImg(point.xy));
   }
   return model;
 }
 
 namespace {
 
-// The folder the image names are relative to (COLMAP's image_path).
+// The folder the image names are relative to (COLMAP's image_path), or "" when there is none:
+// KITTI's rig images lie in image_0N/data/ but are named image_0N/FILE.
 std::string ImageRoot(const Dataset& d) {
   if (d.camera_frames.empty()) return "";
-  const std::string& path = d.camera_frames[0].image_path;
-  const std::string& name = d.camera_frames[0].name;
-  if (path.size() > name.size() && path.compare(path.size() - name.size(), name.size(), name) == 0) {
-    return fs::absolute(path.substr(0, path.size() - name.size())).lexically_normal().string();
+  std::string root;
+  for (const CameraFrame& f : d.camera_frames) {
+    const std::string& path = f.image_path;
+    const std::string& name = f.name;
+    if (path.size() <= name.size() || path.compare(path.size() - name.size(), name.size(), name) != 0) return "";
+    const std::string here = fs::absolute(path.substr(0, path.size() - name.size())).lexically_normal().string();
+    if (root.empty()) root = here;
+    if (here != root) return "";
   }
-  return fs::absolute(path).parent_path().string();
+  return root;
+}
+
+// OUT/images/NAME linked to each image: the image root of a dataset whose names do not follow its
+// folders.
+void LinkImagesByName(const Dataset& d, const std::string& dir) {
+  for (const CameraFrame& f : d.camera_frames) {
+    const fs::path link = fs::path(dir) / "images" / f.name;
+    fs::create_directories(link.parent_path());
+    std::error_code ec;
+    fs::create_symlink(fs::absolute(f.image_path), link, ec);
+    if (ec) throw IoError(link.string() + ": cannot link to " + f.image_path + " (" + ec.message() + ")");
+  }
 }
 
 size_t WriteSeedDatabase(const std::string& path, const Reconstruction& model, const Dataset& d) {
   Database db = Database::Create(path);
   db.BeginTransaction();
-  const Camera& camera = model.GetCamera(1);
-  db.WriteCamera(camera);
+  for (const auto& [id, camera] : model.Cameras()) db.WriteCamera(camera);
   for (const auto& [id, image] : model.Images()) {
     const Rigid3d input_cam_from_world = d.camera_frames[id - 1].world_from_cam.Inverse();
-    db.WriteImage({id, image.name, 1, input_cam_from_world.rotation, input_cam_from_world.OriginInSource()});
+    db.WriteImage({id, image.name, image.camera_id, input_cam_from_world.rotation, input_cam_from_world.OriginInSource()});
     std::vector<Keypoint> keypoints;
     for (const Point2D& point : image.points2D) {
       Keypoint kp;
@@ -145,9 +163,11 @@ size_t WriteSeedDatabase(const std::string& path, const Reconstruction& model, c
   }
   for (const auto& [ids, matches] : pairs) {
     db.WriteMatches(ids.first, ids.second, matches);
+    const Image& first = model.GetImage(ids.first);
+    const Image& second = model.GetImage(ids.second);
     db.WriteTwoViewGeometry(ids.first, ids.second,
-                            CalibratedTwoViewGeometry(camera, model.GetImage(ids.first).cam_from_world, camera,
-                                                      model.GetImage(ids.second).cam_from_world, matches));
+                            CalibratedTwoViewGeometry(model.GetCamera(first.camera_id), first.cam_from_world,
+                                                      model.GetCamera(second.camera_id), second.cam_from_world, matches));
   }
   db.EndTransaction();
   db.Close();
@@ -189,14 +209,19 @@ void WriteMapPcd(const std::string& path, const RadianceMap& map, const std::vec
 
 void WritePoseFiles(const std::string& dir, const Dataset& d, const std::vector<Rigid3d>& world_from_lidar,
                     const std::vector<Rigid3d>& world_from_cam) {
-  std::vector<TimedPose> lidar, cams;
+  std::vector<TimedPose> lidar;
+  std::vector<std::vector<TimedPose>> cams(d.rig.cameras.size());  // TUM files cannot mix cameras
   for (size_t j = 0; j < d.lidar_frames.size(); ++j) lidar.push_back({d.lidar_frames[j].timestamp, world_from_lidar[j]});
   for (size_t i = 0; i < d.camera_frames.size(); ++i) {
-    cams.push_back({d.camera_frames[i].timestamp + d.rig.time_offset, world_from_cam[i]});
+    cams[d.camera_frames[i].camera].push_back({d.camera_frames[i].timestamp + d.CameraOf(i).time_offset, world_from_cam[i]});
   }
   fs::create_directories(dir + "/poses");
   WriteTumFile(dir + "/poses/lidar_poses.txt", lidar);
-  WriteTumFile(dir + "/poses/camera_poses.txt", cams);
+  // The first camera's file keeps its one-camera name; the others are named after their camera.
+  for (size_t k = 0; k < cams.size(); ++k) {
+    WriteTumFile(dir + (k == 0 ? std::string("/poses/camera_poses.txt") : "/poses/camera_poses_" + d.rig.cameras[k].name + ".txt"),
+                 cams[k]);
+  }
 }
 
 ExportCounts WriteRunOutputs(const RunProducts& p, const std::string& dir, const std::string& final_dir) {
@@ -211,7 +236,11 @@ ExportCounts WriteRunOutputs(const RunProducts& p, const std::string& dir, const
   counts.observations = model.NumObservations();
   counts.matched_pairs = WriteSeedDatabase(dir + "/database.db", model, d);
   const std::string final_abs = fs::absolute(final_dir).lexically_normal().string();
-  const std::string image_root = p.trainer.images ? final_abs + "/images" : ImageRoot(d);
+  std::string image_root = p.trainer.images ? final_abs + "/images" : ImageRoot(d);
+  if (image_root.empty()) {
+    LinkImagesByName(d, dir);
+    image_root = final_abs + "/images";
+  }
   WriteProjectIni(dir + "/project.ini", {final_abs + "/database.db", image_root, final_abs + "/sparse/0"});
   WritePoseFiles(dir, d, p.world_from_lidar, p.world_from_cam);
   WriteExposuresFile(dir + "/exposures.txt", model);

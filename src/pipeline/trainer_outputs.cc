@@ -34,9 +34,10 @@ void DivideBy(double divide_by, ImageRgb8* image) {
 }
 
 void WriteImages(const Dataset& d, const Reconstruction& model, const TrainerOutputOptions& o, const std::string& dir) {
-  const Camera& camera = model.GetCamera(1);
   const double eps0 = model.GetImage(1).exposure;
-  const bool link = !HasDistortion(d.rig.camera) && !o.normalize_exposure;
+  bool distorted = false;
+  for (const RigCamera& c : d.rig.cameras) distorted = distorted || HasDistortion(c.camera);
+  const bool link = !distorted && !o.normalize_exposure;
   Progress progress(link ? "outputs: link images" : "outputs: undistort images", d.camera_frames.size());
   fs::create_directories(fs::path(dir) / "images");
 #pragma omp parallel for schedule(dynamic, 1)
@@ -51,7 +52,8 @@ void WriteImages(const Dataset& d, const Reconstruction& model, const TrainerOut
       fs::create_symlink(fs::absolute(d.camera_frames[i].image_path), out);
     } else {
       ImageRgb8 pixels = ReadImageRgb8(d.camera_frames[i].image_path);
-      if (HasDistortion(d.rig.camera)) pixels = UndistortImage(pixels, d.rig.camera, camera);
+      const Camera& source = d.CameraOf(i).camera;
+      if (HasDistortion(source)) pixels = UndistortImage(pixels, source, model.GetCamera(image.camera_id));
       if (o.normalize_exposure) DivideBy(image.exposure / eps0, &pixels);
       WriteImageFile(out.string(), pixels);
     }
@@ -65,14 +67,14 @@ std::string DepthName(const std::string& image_name) {
 
 void WriteDepths(const Dataset& d, const Reconstruction& model, const std::vector<Rigid3d>& world_from_lidar,
                  int window, const std::string& dir) {
-  const Camera& camera = model.GetCamera(1);
-  const int w = static_cast<int>(camera.width), h = static_cast<int>(camera.height);
   const long scans = static_cast<long>(d.lidar_frames.size());
   Progress progress("outputs: depth images", d.camera_frames.size());
   fs::create_directories(fs::path(dir) / "depths");
 #pragma omp parallel for schedule(dynamic, 1)
   for (long i = 0; i < static_cast<long>(d.camera_frames.size()); ++i) {
     const Image& image = model.GetImage(static_cast<image_t>(i + 1));
+    const Camera& camera = model.GetCamera(image.camera_id);
+    const int w = static_cast<int>(camera.width), h = static_cast<int>(camera.height);
     std::vector<float> depth(size_t(w) * h, std::numeric_limits<float>::infinity());
     if (scans > 0) {
       const long nearest = static_cast<long>(NearestInTime(d.lidar_frames, d.camera_frames[i].timestamp,
@@ -116,11 +118,15 @@ RadianceMap Thinned(const RadianceMap& map, size_t points) {
 }
 
 void WriteTransformsJson(const std::string& path, const Reconstruction& model, bool depths, bool ply) {
-  const Camera& camera = model.GetCamera(1);
-  const Eigen::Matrix3d k = camera.CalibrationMatrix();
-  nlohmann::json j = {{"w", camera.width}, {"h", camera.height}, {"fl_x", k(0, 0)}, {"fl_y", k(1, 1)},
-                      {"cx", k(0, 2)}, {"cy", k(1, 2)}, {"k1", 0.0}, {"k2", 0.0}, {"p1", 0.0}, {"p2", 0.0},
-                      {"camera_model", "OPENCV"}};
+  // Nerfstudio's intrinsics, shared at the top for one camera, per frame for a rig of several.
+  auto intrinsics = [](const Camera& camera) {
+    const Eigen::Matrix3d k = camera.CalibrationMatrix();
+    return nlohmann::json{{"w", camera.width}, {"h", camera.height}, {"fl_x", k(0, 0)}, {"fl_y", k(1, 1)},
+                          {"cx", k(0, 2)}, {"cy", k(1, 2)}, {"k1", 0.0}, {"k2", 0.0}, {"p1", 0.0}, {"p2", 0.0}};
+  };
+  const bool per_frame = model.Cameras().size() > 1;
+  nlohmann::json j = per_frame ? nlohmann::json::object() : intrinsics(model.Cameras().begin()->second);
+  j["camera_model"] = "OPENCV";
   nlohmann::json frames = nlohmann::json::array();
   for (const auto& [id, image] : model.Images()) {
     Eigen::Matrix4d c2w = image.cam_from_world.Inverse().ToMatrix4d();
@@ -129,6 +135,7 @@ void WriteTransformsJson(const std::string& path, const Reconstruction& model, b
     for (int r = 0; r < 4; ++r) rows.push_back({c2w(r, 0), c2w(r, 1), c2w(r, 2), c2w(r, 3)});
     nlohmann::json frame = {{"file_path", "./images/" + image.name}, {"transform_matrix", rows}, {"colmap_im_id", id}};
     if (depths) frame["depth_file_path"] = "depths/" + DepthName(image.name);
+    if (per_frame) frame.update(intrinsics(model.GetCamera(image.camera_id)));
     frames.push_back(frame);
   }
   j["frames"] = frames;

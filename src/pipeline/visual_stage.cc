@@ -23,7 +23,10 @@ std::vector<TimedPose> LidarTrajectory(const Dataset& dataset, const LidarStageR
 VisualFrames LoadVisualFrames(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options) {
   const size_t n = dataset.camera_frames.size();
   VisualFrames frames;
-  frames.camera = &dataset.rig.camera;
+  for (const CameraFrame& f : dataset.camera_frames) {
+    frames.cameras.push_back(&dataset.rig.cameras.at(f.camera).camera);
+    frames.shots.push_back(f.shot);
+  }
   frames.pyramids.resize(n);
   frames.plane_points = &lidar.plane_points;
   frames.scan_points = &lidar.scan_points_world;
@@ -54,7 +57,7 @@ VisualStageResult RunVisualStage(const Dataset& dataset, const LidarStageResult&
   for (size_t i = 0; i < n; ++i) {
     const double t = dataset.camera_frames[i].timestamp;
     initial[i] = lidar.world_from_cam[i].Inverse();
-    priors[i] = (InterpolatePose(lidar_trajectory, t) * dataset.rig.lidar_from_cam).Inverse();
+    priors[i] = (InterpolatePose(lidar_trajectory, t) * dataset.CameraOf(i).lidar_from_cam).Inverse();
   }
   VisualStageResult result;
   result.ba = RunVisualBA(frames, initial, priors, options);

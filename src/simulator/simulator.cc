@@ -34,6 +34,23 @@ double Gaussian(uint64_t seed, uint64_t stream, uint64_t index) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
 }
 
+struct SimulatedCamera {
+  std::string name;  // empty for the one camera of a mono rig
+  Rigid3d front_from_cam;
+};
+
+// The rig's cameras relative to the front camera (camera axes: x right, y down, z forward).
+std::vector<SimulatedCamera> RigLayout(const std::string& cameras) {
+  if (cameras == "stereo") return {{"left", Rigid3d()}, {"right", Rigid3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.5, 0, 0))}};
+  if (cameras == "surround") {
+    const double turn = 50.0 * M_PI / 180.0;  // about the camera's down axis: + turns right
+    return {{"front", Rigid3d()},
+            {"left", Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(-turn, Eigen::Vector3d::UnitY())), Eigen::Vector3d(-0.2, 0, -0.1))},
+            {"right", Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitY())), Eigen::Vector3d(0.2, 0, -0.1))}};
+  }
+  return {{"", Rigid3d()}};
+}
+
 Rigid3d NominalLidarFromCam(const std::string& trajectory) {
   Eigen::Matrix3d axes;  // columns: camera x (right), y (down), z (forward) in the LiDAR frame
   axes << 0, 0, 1, -1, 0, 0, 0, -1, 0;
@@ -113,6 +130,9 @@ std::string SimulatorOptions::Check() const {
   if (!(image_noise >= 0)) return "--image-noise must be >= 0";
   if (!(rate_hz > 0)) return "the frame rate must be positive";
   if (!(std::abs(time_offset) < 1.0)) return "--time-offset must be below 1 s in magnitude";
+  if (cameras != "mono" && cameras != "stereo" && cameras != "surround") {
+    return "--cameras must be mono, stereo or surround, not '" + cameras + "'";
+  }
   return "";
 }
 
@@ -133,26 +153,36 @@ SimulationSummary Simulate(const SimulatorOptions& options, const std::string& o
 
   Dataset dataset;
   dataset.format = "folder";
-  Camera& camera = dataset.rig.camera;
-  camera.camera_id = 1;
+  Camera camera;
   camera.model_id = CameraModelId::kPinhole;
   camera.width = options.width;
   camera.height = options.height;
   const double focal = 0.75 * options.width;
   camera.params = {focal, focal, 0.5 * options.width, 0.5 * options.height};
-  const Rigid3d lidar_from_cam_true = NominalLidarFromCam(options.trajectory);
-  dataset.rig.lidar_from_cam =
-      lidar_from_cam_true * RandomPoseError(&rng, options.extrinsic_error_m, options.extrinsic_error_deg, false);
+  const std::vector<SimulatedCamera> layout = RigLayout(options.cameras);
+  std::vector<Rigid3d> lidar_from_cam_true;
+  dataset.rig.cameras.clear();
+  for (size_t k = 0; k < layout.size(); ++k) {
+    RigCamera c;
+    c.name = layout[k].name;
+    c.camera = camera;
+    c.camera.camera_id = static_cast<camera_t>(k + 1);
+    lidar_from_cam_true.push_back(NominalLidarFromCam(options.trajectory) * layout[k].front_from_cam);
+    c.lidar_from_cam = lidar_from_cam_true[k] * RandomPoseError(&rng, options.extrinsic_error_m, options.extrinsic_error_deg, false);
+    dataset.rig.cameras.push_back(c);
+  }
   dataset.ground_truth = GroundTruth();
   GroundTruth& gt = *dataset.ground_truth;
 
-  // Exposure: log-space random walk, clamped.
-  std::vector<double> exposures(options.frames);
+  // Exposure: log-space random walk per camera, clamped.
+  std::vector<std::vector<double>> exposures(layout.size(), std::vector<double>(options.frames));
   std::normal_distribution<double> step(0, 0.06);
-  double log_exposure = std::log(std::clamp(1.0, options.exposure_min, options.exposure_max));
-  for (double& e : exposures) {
-    e = std::exp(log_exposure);
-    log_exposure = std::clamp(log_exposure + step(rng), std::log(options.exposure_min), std::log(options.exposure_max));
+  for (std::vector<double>& camera_exposures : exposures) {
+    double log_exposure = std::log(std::clamp(1.0, options.exposure_min, options.exposure_max));
+    for (double& e : camera_exposures) {
+      e = std::exp(log_exposure);
+      log_exposure = std::clamp(log_exposure + step(rng), std::log(options.exposure_min), std::log(options.exposure_max));
+    }
   }
 
   Rigid3d drift;
@@ -162,9 +192,7 @@ SimulationSummary Simulate(const SimulatorOptions& options, const std::string& o
     const double t_lidar = i * dt;
     const double t_cam = t_lidar + 0.2 * dt;  // the camera fires a little after the LiDAR frame starts
     const Rigid3d world_from_lidar = trajectory.WorldFromBody(t_lidar);
-    const Rigid3d world_from_cam = trajectory.WorldFromBody(t_cam) * lidar_from_cam_true;
     if (i > 0) drift = drift * RandomPoseError(&rng, options.lidar_drift_m, options.lidar_drift_deg, true);
-    const Rigid3d pose_error = RandomPoseError(&rng, options.pose_noise_m, options.pose_noise_deg, true);
 
     const std::string scan_path = root + "/lidar/scans/" + FrameName(i, ".bin");
     const Scan scan = CastScan(scene, options.lidar, world_from_lidar, options.seed, i);
@@ -173,17 +201,27 @@ SimulationSummary Simulate(const SimulatorOptions& options, const std::string& o
     dataset.lidar_frames.push_back({t_lidar, drift * world_from_lidar, scan_path, true});
     gt.world_from_lidar.push_back(world_from_lidar);
 
-    CameraFrame frame;
-    frame.timestamp = t_cam;
-    frame.name = FrameName(i, ".png");
-    frame.image_path = root + "/camera/images/" + frame.name;
-    frame.world_from_cam =
-        drift * trajectory.WorldFromBody(t_cam + options.time_offset) * dataset.rig.lidar_from_cam * pose_error;
-    WriteImagePng(frame.image_path, Render(scene, camera, world_from_cam, exposures[i], options.image_noise, options.seed, i));
-    dataset.camera_frames.push_back(frame);
-    gt.world_from_cam.push_back(world_from_cam);
-    gt.exposures[frame.name] = exposures[i];
-    ++summary.images;
+    for (size_t k = 0; k < layout.size(); ++k) {
+      const Rigid3d world_from_cam = trajectory.WorldFromBody(t_cam) * lidar_from_cam_true[k];
+      const Rigid3d pose_error = RandomPoseError(&rng, options.pose_noise_m, options.pose_noise_deg, true);
+      CameraFrame frame;
+      frame.timestamp = t_cam;
+      frame.camera = static_cast<uint32_t>(k);
+      frame.shot = static_cast<uint32_t>(i);
+      frame.name = (layout[k].name.empty() ? std::string() : layout[k].name + "/") + FrameName(i, ".png");
+      frame.image_path = root + "/camera/images/" + frame.name;
+      frame.world_from_cam = drift * trajectory.WorldFromBody(t_cam + options.time_offset) *
+                             dataset.rig.cameras[k].lidar_from_cam * pose_error;
+      std::filesystem::create_directories(std::filesystem::path(frame.image_path).parent_path());
+      // Image noise seeded per image; the first camera keeps the mono rig's seeds.
+      const int noise_index = i + static_cast<int>(k) * 1000003;
+      WriteImagePng(frame.image_path,
+                    Render(scene, dataset.rig.cameras[k].camera, world_from_cam, exposures[k][i], options.image_noise, options.seed, noise_index));
+      dataset.camera_frames.push_back(frame);
+      gt.world_from_cam.push_back(world_from_cam);
+      gt.exposures[frame.name] = exposures[k][i];
+      ++summary.images;
+    }
     progress.Tick();
   }
   WriteFolderDataset(root, dataset);

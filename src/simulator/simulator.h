@@ -11,6 +11,7 @@
 //   lidar_drift      random walk per frame applied to LiDAR and camera poses together
 //   pose_noise       independent error per camera pose (in the camera frame)
 //   extrinsic_error  rig.yaml's lidar_from_cam is off by this; initial camera poses use it
+//   cameras    mono, stereo or surround rig (below); images of several cameras in CAMERA/ folders
 //   time_offset      initial camera poses are taken this many seconds late on the trajectory
 // Deterministic for a seed and independent of the thread count.
 
@@ -33,6 +34,10 @@ struct SimulatorOptions {
   double exposure_min = 0.8, exposure_max = 1.2;
   double image_noise = 2.0;  // sigma in 8-bit grey levels
   double rate_hz = 10.0;     // LiDAR and camera rate
+  // The rig: "mono" (one front camera), "stereo" (front pair 0.5 m apart, named left and right) or
+  // "surround" (front, and left and right turned 50 deg out). Every camera fires at the same time,
+  // each with its own exposure walk; extrinsic_error applies to each camera independently.
+  std::string cameras = "mono";
 
   std::string Check() const;
 };

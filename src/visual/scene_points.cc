@@ -47,7 +47,7 @@ bool ViewChecks(const ScenePoint& sp, const Rigid3d& cam_from_world, const Camer
 
 bool MakeReferencePatch(const ScenePoint& sp, const Rigid3d& ref_from_world, const VisualFrames& frames, int level,
                         int patch_size, ReferencePatch* patch) {
-  const Camera& camera = *frames.camera;
+  const Camera& camera = frames.CameraOf(sp.reference);
   const double scale = std::pow(2.0, level);
   const Eigen::Vector3d pc = ref_from_world * sp.point;
   if (pc.z() < 0.3) return false;
@@ -73,7 +73,7 @@ bool MakeReferencePatch(const ScenePoint& sp, const Rigid3d& ref_from_world, con
 double PatchNcc(const ReferencePatch& patch, const Rigid3d& ref_from_world, const Rigid3d& target_from_world,
                 const VisualFrames& frames, uint32_t target, int level) {
   const FloatImage& image = frames.pyramids[target].Level(level);
-  const PatchWarp warp(patch, ref_from_world, target_from_world, *frames.camera, level);
+  const PatchWarp warp(patch, ref_from_world, target_from_world, frames.CameraOf(target), level);
   // Sums in one pass (no buffers: this runs for every candidate target of every scene point), of
   // values shifted by the first pixel's so that flat patches do not lose their variance to
   // cancellation.
@@ -96,7 +96,6 @@ double PatchNcc(const ReferencePatch& patch, const Rigid3d& ref_from_world, cons
 
 std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const std::vector<Rigid3d>& cam_from_world,
                                             int level, const VisualBAOptions& o) {
-  const Camera& camera = *frames.camera;
   const int n = static_cast<int>(cam_from_world.size());
   const double scale = std::pow(2.0, level);
   const double margin = o.patch_size / 2 + 2;
@@ -109,6 +108,7 @@ std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const st
   std::vector<std::vector<ScenePoint>> per_frame(n);
 #pragma omp parallel for schedule(dynamic, 1)
   for (int i = 0; i < n; ++i) {
+    const Camera& camera = frames.CameraOf(i);
     const FloatImage& image = frames.pyramids[i].Level(level);
     const int w = image.width, h = image.height;
     // The plane points of the scans in the window, each once, in id order. A mark per point drops
@@ -249,16 +249,26 @@ std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const st
     ReferencePatch patch;
     if (!MakeReferencePatch(sp, cam_from_world[sp.reference], frames, level, o.patch_size, &patch)) continue;
     std::vector<uint32_t> candidates;
-    for (int t = int(sp.reference) - o.window; t <= int(sp.reference) + o.window; ++t) {
-      if (t >= 0 && t < n && t != int(sp.reference)) candidates.push_back(uint32_t(t));
+    const int ref_shot = static_cast<int>(frames.shots[sp.reference]);
+    auto in_window = [&](uint32_t t) { return std::abs(int(frames.shots[t]) - ref_shot) <= o.window; };
+    // Shots are sorted with the frames, so the window is a contiguous run of frames around the
+    // reference.
+    int lo = static_cast<int>(sp.reference), hi = lo;
+    while (lo > 0 && in_window(uint32_t(lo - 1))) --lo;
+    while (hi + 1 < n && in_window(uint32_t(hi + 1))) ++hi;
+    const Camera* ref_camera = frames.cameras[sp.reference];
+    for (int t = lo; t <= hi; ++t) {
+      const bool other_camera = frames.cameras[t] != ref_camera;
+      if (t == int(sp.reference) || (other_camera && std::abs(int(frames.shots[t]) - ref_shot) > o.rig_window)) continue;
+      candidates.push_back(uint32_t(t));
     }
     if (sp.global) {
       for (uint32_t t : frames.visibility->CamerasSeeing(sp.point)) {
-        if (std::abs(int(t) - int(sp.reference)) > o.window) candidates.push_back(t);
+        if (!in_window(t)) candidates.push_back(t);
       }
     }
     for (uint32_t t : candidates) {
-      if (!ViewChecks(sp, cam_from_world[t], camera, level, margin, o)) continue;
+      if (!ViewChecks(sp, cam_from_world[t], frames.CameraOf(t), level, margin, o)) continue;
       if (PatchNcc(patch, cam_from_world[sp.reference], cam_from_world[t], frames, t, level) <= o.alpha3) continue;
       sp.targets.push_back(t);
     }

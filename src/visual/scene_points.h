@@ -33,7 +33,10 @@ struct ScenePoint {
 };
 
 struct VisualFrames {
-  const Camera* camera = nullptr;
+  std::vector<const Camera*> cameras;          // per camera frame: the rig camera that took it
+  // Per camera frame: its rig shot. The local visibility window counts shots, so a rig's other
+  // cameras at the same and nearby shots are targets.
+  std::vector<uint32_t> shots;
   std::vector<ImagePyramid> pyramids;          // per camera frame
   std::vector<uint32_t> nearest_lidar;         // per camera frame
   const std::vector<PlanePoint>* plane_points = nullptr;
@@ -41,6 +44,8 @@ struct VisualFrames {
   // plane points occlude).
   const std::vector<std::vector<Eigen::Vector3f>>* scan_points = nullptr;
   const VisibilityMap* visibility = nullptr;   // may be null (then no global points)
+
+  const Camera& CameraOf(uint32_t frame) const { return *cameras[frame]; }
 };
 
 // The reference patch of a scene point at `level` for the given reference pose (colours sampled now).

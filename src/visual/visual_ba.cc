@@ -8,6 +8,8 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
+#include <set>
 #include <omp.h>
 #include <stdexcept>
 
@@ -16,6 +18,7 @@
 #include "visual/photometric_noise.h"
 #include "visual/pose_manifold.h"
 #include "visual/pose_prior.h"
+#include "visual/tied_pose_cost.h"
 
 namespace lvba {
 namespace {
@@ -75,12 +78,38 @@ class CeresBackend {
  public:
   using Id = ceres::ResidualBlockId;
   CeresBackend() : problem_(Options()) {}
-  void AddPose(double* x) { problem_.AddParameterBlock(x, 7, &manifold_); }
+  // A tied pose is not a parameter block of its own: residuals on it take its leader's block
+  // through TiedPoseCost. Tie before adding residuals on either.
+  void Tie(double* follower, double* leader, const Rigid3d& follower_from_leader) {
+    ties_[follower] = {leader, follower_from_leader};
+  }
+  void AddPose(double* x) { problem_.AddParameterBlock(Leader(x), 7, &manifold_); }
   void AddScalar(double* x) { problem_.AddParameterBlock(x, 1); }
-  bool Has(double* x) const { return problem_.HasParameterBlock(x); }
-  void SetConstant(double* x) { problem_.SetParameterBlockConstant(x); }
+  bool Has(double* x) const { return problem_.HasParameterBlock(Leader(x)); }
+  void SetConstant(double* x) {
+    if (ties_.count(x) == 0) problem_.SetParameterBlockConstant(x);
+  }
   Id Add(ceres::CostFunction* cost, ceres::LossFunction* loss, const std::vector<double*>& blocks) {
-    return problem_.AddResidualBlock(cost, loss, blocks);
+    std::vector<std::optional<Rigid3d>> ties(blocks.size());
+    std::vector<int> outer_of(blocks.size());
+    std::vector<double*> outer;
+    bool tied = false;
+    for (size_t k = 0; k < blocks.size(); ++k) {
+      double* block = blocks[k];
+      auto it = ties_.find(block);
+      if (it != ties_.end()) block = it->second.first, ties[k] = it->second.second, tied = true;
+      auto at = std::find(outer.begin(), outer.end(), block);
+      outer_of[k] = static_cast<int>(at - outer.begin());
+      if (at == outer.end()) outer.push_back(block);
+    }
+    if (tied) cost = new TiedPoseCost(cost, outer_of, ties);
+    return problem_.AddResidualBlock(cost, loss, tied ? outer : blocks);
+  }
+  // The tied poses from their leaders' values (after a solve).
+  void UpdateTied() {
+    for (const auto& [follower, tie] : ties_) {
+      PoseToBlock(tie.second * BlockToPose(tie.first), follower);
+    }
   }
   void Remove(Id id) { problem_.RemoveResidualBlock(id); }
   double BlockCost(Id id) {
@@ -89,6 +118,11 @@ class CeresBackend {
     return c;
   }
   DirectSolverSummary Solve(const VisualBAOptions& o) {
+    const DirectSolverSummary s = SolveProblem(o);
+    UpdateTied();
+    return s;
+  }
+  DirectSolverSummary SolveProblem(const VisualBAOptions& o) {
     ceres::Solver::Options solver;
     solver.minimizer_type = ceres::TRUST_REGION;
     solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -123,13 +157,22 @@ class CeresBackend {
     o.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     return o;
   }
+  double* Leader(double* x) const {
+    auto it = ties_.find(x);
+    return it == ties_.end() ? x : it->second.first;
+  }
   CamFromWorldManifold manifold_;
+  std::map<double*, std::pair<double*, Rigid3d>> ties_;
   ceres::Problem problem_;
 };
 
 class DirectBackend {
  public:
   using Id = size_t;
+  void Tie(double* follower, double* leader, const Rigid3d& follower_from_leader) {
+    AddPose(follower), AddPose(leader);
+    problem_.TiePoseBlock(follower, leader, follower_from_leader.rotation, follower_from_leader.translation);
+  }
   void AddPose(double* x) { problem_.AddParameterBlock(x, true); }
   void AddScalar(double* x) { problem_.AddParameterBlock(x, false); }
   bool Has(double* x) const { return problem_.HasParameterBlock(x); }
@@ -237,7 +280,7 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(Reconstruction* rec) const {
     }
   }
   auto make_cost = [&](const Pair& p, double sigma) {
-    return new PhotometricCost(p.patch, &frames.pyramids[p.target].Level(level), frames.camera, level, sigma);
+    return new PhotometricCost(p.patch, &frames.pyramids[p.target].Level(level), &frames.CameraOf(p.target), level, sigma);
   };
   report.noise.sigma = report.noise.residual_spread = options_.photometric_sigma;
   if (options_.measure_photometric_noise && !pairs.empty()) {
@@ -260,6 +303,19 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(Reconstruction* rec) const {
     const PhotometricCost* cost;  // owned by the problem
   };
   std::vector<Block> blocks;
+  // A rigid rig: every image of a shot follows the shot's first image (in id order) at the
+  // relative pose of their priors.
+  std::set<image_t> followers;
+  if (options_.rig_rigid) {
+    std::map<uint32_t, image_t> leader_of_shot;
+    for (image_t id : config_.images) {
+      const uint32_t shot = frames.shots.at(id);
+      auto [it, first] = leader_of_shot.emplace(shot, id);
+      if (first) continue;
+      problem.Tie(poses[id].data(), poses[it->second].data(), priors[id] * priors[it->second].Inverse());
+      followers.insert(id);
+    }
+  }
   for (const Pair& p : pairs) {
     for (image_t id : {p.ref, p.target}) problem.AddPose(poses[id].data()), problem.AddScalar(&exposures[id]);
     auto* cost = make_cost(p, report.noise.sigma);
@@ -276,6 +332,12 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(Reconstruction* rec) const {
   std::vector<image_t> free;  // config.images is ordered by id, i.e. by time
   for (image_t id : config_.images) {
     if (!problem.Has(poses[id].data())) continue;
+    if (followers.count(id)) {
+      // A shot has one pose, and one prior: its leader's (D is the rig's correction, in the
+      // leader camera's frame).
+      if (config_.constant_exposures.count(id) && problem.Has(&exposures[id])) problem.SetConstant(&exposures[id]);
+      continue;
+    }
     problem.AddPose(correction.data());
     problem.Add(MakeCorrectedPosePriorCost(priors[id], options_.prior_rotation_deg * M_PI / 180, options_.prior_translation_m),
                 nullptr, {poses[id].data(), correction.data()});
@@ -287,7 +349,7 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(Reconstruction* rec) const {
     // Exposures stay in PhotometricCost's valid range by the cost refusing to evaluate outside it
     // (a rejected LM step), not by bounds: with bounds Ceres adds a projected line search with
     // gradient evaluations to every iteration (profile in BENCHMARKS.md).
-    if (config_.constant_exposures.count(id)) problem.SetConstant(&exposures[id]);
+    if (config_.constant_exposures.count(id) && problem.Has(&exposures[id])) problem.SetConstant(&exposures[id]);
   }
   if (problem.Has(correction.data())) {
     if (options_.estimate_extrinsic_correction) {
@@ -330,18 +392,16 @@ AdjusterReport PhotometricBundleAdjuster::Solve(Reconstruction* rec) const {
   return SolveWith<DirectBackend>(rec);
 }
 
-Reconstruction ScenePointsToReconstruction(const std::vector<ScenePoint>& points, const Camera& camera,
+Reconstruction ScenePointsToReconstruction(const std::vector<ScenePoint>& points, const std::vector<const Camera*>& cameras,
                                            const std::vector<Rigid3d>& cam_from_world, const std::vector<double>& exposures,
                                            const std::vector<std::string>& names) {
   Reconstruction rec;
-  Camera c = camera;
-  c.camera_id = 1;
-  rec.AddCamera(c);
   for (size_t i = 0; i < cam_from_world.size(); ++i) {
+    if (!rec.ExistsCamera(cameras[i]->camera_id)) rec.AddCamera(*cameras[i]);
     Image image;
     image.image_id = static_cast<image_t>(i);
     image.name = names[i];
-    image.camera_id = 1;
+    image.camera_id = cameras[i]->camera_id;
     image.cam_from_world = cam_from_world[i];
     image.exposure = exposures[i];
     rec.AddImage(image);
@@ -356,7 +416,7 @@ Reconstruction ScenePointsToReconstruction(const std::vector<ScenePoint>& points
     for (uint32_t f : frames) {
       Image& image = rec.GetImage(f);
       Point2D p2;
-      p2.xy = camera.ImgFromCam(image.cam_from_world * sp.point);
+      p2.xy = cameras[f]->ImgFromCam(image.cam_from_world * sp.point);
       point.track.push_back({f, static_cast<point2D_t>(image.points2D.size())});
       image.points2D.push_back(p2);
     }
@@ -391,7 +451,7 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
   for (int level = top; level >= 0; --level) {
     for (int outer = 0; outer < options.outer_iterations; ++outer) {
       const std::vector<ScenePoint> points = GenerateScenePoints(frames, result.cam_from_world, level, options);
-      Reconstruction rec = ScenePointsToReconstruction(points, *frames.camera, result.cam_from_world, result.exposures, names);
+      Reconstruction rec = ScenePointsToReconstruction(points, frames.cameras, result.cam_from_world, result.exposures, names);
       config.level = level;
       config.prior_correction = result.prior_correction;
       config.correction_covariance = level == 0 && outer + 1 == options.outer_iterations;  // the last solve
@@ -422,6 +482,14 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
     if (result.correction_chi2 < options.extrinsic_min_chi2) {
       const Rigid3d undo = result.prior_correction.Inverse();
       for (Rigid3d& pose : result.cam_from_world) pose = undo * pose;
+      // D acts in a rigid shot's leader frame: its other images follow their leader again.
+      if (options.rig_rigid && !frames.shots.empty()) {
+        std::map<uint32_t, size_t> leader_of_shot;
+        for (size_t i = 0; i < n; ++i) {
+          auto [it, first] = leader_of_shot.emplace(frames.shots[i], i);
+          if (!first) result.cam_from_world[i] = priors[i] * priors[it->second].Inverse() * result.cam_from_world[it->second];
+        }
+      }
       result.prior_correction = Rigid3d();
       result.correction_held = true;
     }
@@ -445,16 +513,37 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
     result.warnings.push_back(result.nothing_to_optimise);
     return result;
   }
+  // A rigid rig's shot is judged and kept as one (its images moved together): the largest motion
+  // of its images, their observations summed.
+  std::vector<std::vector<size_t>> groups;
+  std::map<uint32_t, size_t> group_of_shot;
   for (size_t i = 0; i < n; ++i) {
-    const double moved = TranslationDifference(result.cam_from_world[i].Inverse(), initial[i].Inverse());
-    const double turned = RotationDifferenceDeg(result.cam_from_world[i].rotation, initial[i].rotation);
-    if (moved > options.max_pose_change_m || turned > options.max_pose_change_deg ||
-        static_cast<int>(blocks[i]) < options.min_residuals_per_frame) {
+    if (!options.rig_rigid || frames.shots.empty()) {
+      groups.push_back({i});
+      continue;
+    }
+    auto [it, added] = group_of_shot.emplace(frames.shots[i], groups.size());
+    if (added) groups.emplace_back();
+    groups[it->second].push_back(i);
+  }
+  for (const std::vector<size_t>& group : groups) {
+    double moved = 0, turned = 0;
+    size_t observations = 0;
+    for (size_t i : group) {
+      moved = std::max(moved, TranslationDifference(result.cam_from_world[i].Inverse(), initial[i].Inverse()));
+      turned = std::max(turned, RotationDifferenceDeg(result.cam_from_world[i].rotation, initial[i].rotation));
+      observations += blocks[i];
+    }
+    if (moved <= options.max_pose_change_m && turned <= options.max_pose_change_deg &&
+        static_cast<int>(observations) >= options.min_residuals_per_frame) {
+      continue;
+    }
+    for (size_t i : group) {
       result.cam_from_world[i] = initial[i];
       result.flagged_frames.push_back(static_cast<uint32_t>(i));
       result.warnings.push_back("visual ba: frame " + std::to_string(i) + " kept its input pose (moved " +
                                 std::to_string(moved) + " m / " + std::to_string(turned) + " deg, " +
-                                std::to_string(blocks[i]) + " observations)");
+                                std::to_string(observations) + " observations)");
     }
   }
   return result;

@@ -107,9 +107,10 @@ struct VisualBAResult {
 VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d>& initial,
                            const std::vector<Rigid3d>& priors, const VisualBAOptions& options);
 
-// Scene points as COLMAP points3D: one image per frame (id = frame index), each observation a 2D
-// point at the projection (level 0), track = reference first, then targets.
-Reconstruction ScenePointsToReconstruction(const std::vector<ScenePoint>& points, const Camera& camera,
+// Scene points as COLMAP points3D: one image per frame (id = frame index, camera `cameras[i]`,
+// one model camera per camera id), each observation a 2D point at the projection (level 0), track
+// = reference first, then targets.
+Reconstruction ScenePointsToReconstruction(const std::vector<ScenePoint>& points, const std::vector<const Camera*>& cameras,
                                            const std::vector<Rigid3d>& cam_from_world, const std::vector<double>& exposures,
                                            const std::vector<std::string>& names);
 

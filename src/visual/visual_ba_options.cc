@@ -48,6 +48,7 @@ std::string VisualBAOptions::Check() const {
   if (patch_size < 3 || patch_size % 2 == 0) return "patch_size must be odd and >= 3";
   if (grid_cell < 2) return "grid_cell must be >= 2";
   if (window < 1) return "window must be >= 1";
+  if (rig_window < 0 || rig_window > window) return "rig_window must be in [0, window]";
   if (!(support_radius > 0)) return "support_radius must be positive";
   for (double a : {alpha0, alpha1, alpha2}) {
     if (!(a >= 0 && a < 1)) return "alpha0..alpha2 must be in [0, 1)";

@@ -46,6 +46,11 @@ struct VisualBAOptions {
   double alpha2 = 0.3;             // eq. (3): |d^T n| (view direction vs surface normal)
   double alpha3 = 0.5;             // eq. (3): NCC of reference and warped target patch
   int window = 3;                  // local visibility: targets within +-3 frames (II-C-2)
+  // A rig: the other cameras' images are targets within +-this many shots (the reference camera's
+  // own within +-window). The whole window by default: on KITTI's colour pair the other camera's
+  // farther views carry most of what the rig adds (1 instead of 3: 2.0x instead of 2.5x the
+  // one-camera run's time, camera 2 -0.21 dB; BENCHMARKS.md, camera rigs).
+  int rig_window = 3;
   bool global_points = true;       // II-C-3; --no-global-points is the paper's "w/o GSP"
   bool estimate_exposure = true;   // Appendix A; --no-exposure is "w/o RET" (all eps = 1)
   // The photometric residuals are divided by a standard deviation so that they and the pose
@@ -72,6 +77,15 @@ struct VisualBAOptions {
   // the LiDAR map sits 1-14 cm from the truth (blur and patch-edge biases, docs/method.md, Visual BA), so
   // it is no evidence to move a calibrated extrinsic by. Raise it to refine the translation.
   bool estimate_extrinsic_correction = true;
+  // A rig of several cameras: true keeps each shot's images at the relative poses of their LiDAR
+  // priors (the calibrated extrinsics, for cameras that fire together), so a shot has one pose
+  // and every camera's patches move it; false frees every image. Free by default, measured: on
+  // the simulator the two agree (rigid 0.35 cm, free 0.33 cm median error), but on KITTI's colour
+  // pair the rigid solve turns every shot by a common 1 deg (8 shots: 17.53 dB against the LiDAR
+  // BA's 18.54; all 51: camera 2 -0.06 dB against one camera), while free images gain (18.73;
+  // +0.02 dB) at a baseline spread of 15-38 mm. Why the rigid problem drifts there is open
+  // (docs/method.md, camera rigs).
+  bool rig_rigid = false;
   double extrinsic_prior_deg = 3.0;
   double extrinsic_prior_m = 0.0002;
   // D is kept only when the data ask for it: its rotation's squared Mahalanobis distance from

@@ -327,7 +327,7 @@ int Main(const Args& a) {
   }
 
   for (const CameraFrame& f : d.camera_frames) {
-    const ros::Time stamp = Stamp(f.timestamp + d.rig.time_offset);
+    const ros::Time stamp = Stamp(f.timestamp + d.rig.cameras[0].time_offset);
     if (a.image == "jpeg" || a.image == "png") {
       sensor_msgs::CompressedImage m;
       m.header.stamp = stamp;

@@ -1,0 +1,131 @@
+// The visual BA on a simulated stereo rig (two cameras 0.5 m apart firing together): with the rig
+// rigid each shot has one pose that both cameras' patches move, and the calibrated
+// baseline is kept exactly; with it free (the default) every image is refined on its own. Both against the
+// simulator's ground truth and against the one-camera street of the same seed.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "pipeline/lidar_stage.h"
+#include "pipeline/visual_stage.h"
+#include "simulator/simulator.h"
+#include "support/simulated_dataset.h"
+#include "support/temp_dir.h"
+#include "support/visual_street.h"
+
+namespace lvba {
+namespace {
+
+struct Errors {
+  double translation_m = 0, rotation_deg = 0;  // medians
+};
+
+// Median errors of the images of camera `camera` (< 0: all) against the ground truth.
+Errors MedianErrors(const VisualStageResult& r, const Dataset& d, int camera = -1) {
+  std::vector<double> t, rot;
+  for (size_t i = 0; i < r.world_from_cam.size(); ++i) {
+    if (camera >= 0 && d.camera_frames[i].camera != uint32_t(camera)) continue;
+    t.push_back(TranslationDifference(r.world_from_cam[i], d.ground_truth->world_from_cam[i]));
+    rot.push_back(RotationDifferenceDeg(r.world_from_cam[i].rotation, d.ground_truth->world_from_cam[i].rotation));
+  }
+  std::sort(t.begin(), t.end());
+  std::sort(rot.begin(), rot.end());
+  return {t[t.size() / 2], rot[rot.size() / 2]};
+}
+
+class VisualRig : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir();
+    SimulatorOptions sim = testing::SmallStreet(3, 0.1, 1.0);
+    sim.cameras = "stereo";
+    stereo_ = new Dataset(testing::SimulateAndLoadAllFrames(sim, *dir_ / "stereo"));
+    LidarStageOptions lo;
+    lo.skip_ba = true;  // LiDAR at ground truth: the visual stage alone
+    lidar_ = new LidarStageResult(RunLidarStage(*stereo_, lo));
+  }
+  static void TearDownTestSuite() {
+    delete lidar_;
+    delete stereo_;
+    delete dir_;
+  }
+  // The visual stage on the stereo street, its result within the visual tests' bounds (median
+  // camera error under 1 cm and 0.1 deg, no frame held by a guard).
+  static VisualStageResult SolveWithinBounds(VisualBAOptions o) {
+    VisualStageResult r = RunVisualStage(*stereo_, *lidar_, o);
+    EXPECT_TRUE(r.ba.flagged_frames.empty());
+    const Errors all = MedianErrors(r, *stereo_);
+    EXPECT_LT(all.translation_m, 0.01);
+    EXPECT_LT(all.rotation_deg, 0.1);
+    return r;
+  }
+  // right camera -> left camera, as calibrated (the simulated rig has no extrinsic error).
+  static Rigid3d CalibratedLeftFromRight() {
+    return stereo_->rig.cameras[0].lidar_from_cam.Inverse() * stereo_->rig.cameras[1].lidar_from_cam;
+  }
+  static testing::TempDir* dir_;
+  static Dataset* stereo_;
+  static LidarStageResult* lidar_;
+};
+testing::TempDir* VisualRig::dir_ = nullptr;
+Dataset* VisualRig::stereo_ = nullptr;
+LidarStageResult* VisualRig::lidar_ = nullptr;
+
+TEST_F(VisualRig, RigidStereoKeepsTheBaselineAndIsAsAccurateAsOneCamera) {
+  VisualBAOptions o;
+  o.rig_rigid = true;
+  const VisualStageResult rigid = SolveWithinBounds(o);
+  // The baseline is the calibrated one in every shot.
+  const Rigid3d calibrated = CalibratedLeftFromRight();
+  for (size_t i = 1; i < stereo_->camera_frames.size(); i += 2) {
+    ASSERT_EQ(stereo_->camera_frames[i].shot, stereo_->camera_frames[i - 1].shot);
+    const Rigid3d left_from_right = rigid.world_from_cam[i - 1].Inverse() * rigid.world_from_cam[i];
+    EXPECT_LT(TranslationDifference(left_from_right, calibrated), 1e-6) << i;
+    EXPECT_LT(RotationDifferenceDeg(left_from_right.rotation, calibrated.rotation), 1e-5) << i;
+  }
+  // Exposures per image (each camera has its own walk).
+  for (size_t i = 0; i < stereo_->camera_frames.size(); ++i) {
+    const double truth = stereo_->ground_truth->exposures.at(stereo_->camera_frames[i].name) /
+                         stereo_->ground_truth->exposures.at(stereo_->camera_frames[0].name);
+    EXPECT_NEAR(rigid.exposures[i] / rigid.exposures[0], truth, 0.02 * truth) << i;
+  }
+  // The one-camera street of the same seed: the rig's left camera is at least as accurate.
+  testing::VisualStreet mono(3, 0.1, 1.0);
+  const VisualStageResult one = RunVisualStage(mono.dataset, mono.lidar, VisualBAOptions());
+  const Errors single = MedianErrors(one, mono.dataset);
+  const Errors left = MedianErrors(rigid, *stereo_, 0);
+  EXPECT_LE(left.translation_m, single.translation_m + 0.001) << single.translation_m;
+  EXPECT_LE(left.rotation_deg, single.rotation_deg + 0.01) << single.rotation_deg;
+}
+
+TEST_F(VisualRig, FreeImagesAreEachRefined) {
+  VisualBAOptions o;
+  o.rig_rigid = false;
+  const VisualStageResult free = SolveWithinBounds(o);
+  // Not held, but measured: the baselines stay within millimetres of the calibrated one.
+  const Rigid3d calibrated = CalibratedLeftFromRight();
+  double largest = 0;
+  for (size_t i = 1; i < stereo_->camera_frames.size(); i += 2) {
+    largest = std::max(largest, TranslationDifference(free.world_from_cam[i - 1].Inverse() * free.world_from_cam[i], calibrated));
+  }
+  EXPECT_GT(largest, 1e-6);  // the images did move on their own
+  EXPECT_LT(largest, 0.02);
+}
+
+TEST_F(VisualRig, CeresAndDirectSolveTheSameTiedProblem) {
+  VisualBAOptions o;
+  o.rig_rigid = true;
+  o.pyramid_levels = 1;
+  o.outer_iterations = 1;
+  const VisualStageResult direct = RunVisualStage(*stereo_, *lidar_, o);
+  o.solver = VisualSolverType::kCeres;
+  const VisualStageResult ceres = RunVisualStage(*stereo_, *lidar_, o);
+  for (size_t i = 0; i < direct.world_from_cam.size(); ++i) {
+    EXPECT_LT(TranslationDifference(direct.world_from_cam[i], ceres.world_from_cam[i]), 1e-4) << i;
+    EXPECT_LT(RotationDifferenceDeg(direct.world_from_cam[i].rotation, ceres.world_from_cam[i].rotation), 1e-3) << i;
+  }
+}
+
+}  // namespace
+}  // namespace lvba
