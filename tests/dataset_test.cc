@@ -456,5 +456,19 @@ TEST_F(RigDataset, RigYamlMistakesNameTheKeyAndLine) {
   }
 }
 
+// Formats that carry one camera's images refuse a rig file with several cameras, in one line.
+TEST_F(RigDataset, OneCameraFormatsRefuseARigFile) {
+  testing::TempDir dir;
+  fs::create_directories(dir / "livo/all_image");
+  fs::create_directories(dir / "livo/all_pcd_body");
+  fs::copy_file(*dir_ / "sim/rig.yaml", dir / "livo/rig.yaml");
+  try {
+    LoadDataset(dir / "livo");
+    ADD_FAILURE() << "a FAST-LIVO2 folder took a two-camera rig";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("rig.yaml: lists 2 cameras"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace lvba

@@ -87,6 +87,10 @@ Dataset ReadFastLivo2(const std::string& dir) {
   dataset.root = dir;
   dataset.format = "fastlivo2";
   dataset.rig = ReadRigYaml(dir + "/rig.yaml");
+  if (dataset.rig.cameras.size() > 1) {
+    throw FormatError(dir + "/rig.yaml: lists " + std::to_string(dataset.rig.cameras.size()) +
+                      " cameras, but FAST-LIVO2's all_image/ holds one camera's images: give it one camera");
+  }
 
   const std::string lidar_poses_path = dir + "/all_pcd_body/lidar_poses.txt";
   const std::vector<std::string> scans = SortedFilesWithExtension(dir + "/all_pcd_body", ".pcd");

@@ -567,6 +567,10 @@ Dataset ReadRosbag(const std::string& bag_path, const DatasetLoadOptions& option
                              "time_offset; docs/inputs.md)");
   }
   const RigWithPoseFrame rig = ReadRigYamlWithPoseFrame(rig_path);
+  if (rig.rig.cameras.size() > 1) {
+    throw FormatError(rig_path + ": lists " + std::to_string(rig.rig.cameras.size()) +
+                      " cameras, but a bag is read with one image topic (--image-topic): give it one camera");
+  }
   rosbag::Bag bag;
   OpenBag(bag_path, &bag);
   std::vector<BagTopic> topics;
