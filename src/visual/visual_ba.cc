@@ -473,6 +473,18 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
       progress.Tick();
     }
   }
+  // The images that move as one: a rigid rig's shots (leader first), else each image alone.
+  std::vector<std::vector<size_t>> groups;
+  std::map<uint32_t, size_t> group_of_shot;
+  for (size_t i = 0; i < n; ++i) {
+    if (!options.rig_rigid || frames.shots.empty()) {
+      groups.push_back({i});
+      continue;
+    }
+    auto [it, added] = group_of_shot.emplace(frames.shots[i], groups.size());
+    if (added) groups.emplace_back();
+    groups[it->second].push_back(i);
+  }
   if (result.correction_covariance) {
     const Eigen::Matrix3d rotation_covariance = result.correction_covariance->topLeftCorner<3, 3>();
     const Eigen::AngleAxisd d(result.prior_correction.rotation);
@@ -483,11 +495,10 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
       const Rigid3d undo = result.prior_correction.Inverse();
       for (Rigid3d& pose : result.cam_from_world) pose = undo * pose;
       // D acts in a rigid shot's leader frame: its other images follow their leader again.
-      if (options.rig_rigid && !frames.shots.empty()) {
-        std::map<uint32_t, size_t> leader_of_shot;
-        for (size_t i = 0; i < n; ++i) {
-          auto [it, first] = leader_of_shot.emplace(frames.shots[i], i);
-          if (!first) result.cam_from_world[i] = priors[i] * priors[it->second].Inverse() * result.cam_from_world[it->second];
+      for (const std::vector<size_t>& group : groups) {
+        for (size_t k = 1; k < group.size(); ++k) {
+          const size_t i = group[k], leader = group[0];
+          result.cam_from_world[i] = priors[i] * priors[leader].Inverse() * result.cam_from_world[leader];
         }
       }
       result.prior_correction = Rigid3d();
@@ -515,17 +526,6 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
   }
   // A rigid rig's shot is judged and kept as one (its images moved together): the largest motion
   // of its images, their observations summed.
-  std::vector<std::vector<size_t>> groups;
-  std::map<uint32_t, size_t> group_of_shot;
-  for (size_t i = 0; i < n; ++i) {
-    if (!options.rig_rigid || frames.shots.empty()) {
-      groups.push_back({i});
-      continue;
-    }
-    auto [it, added] = group_of_shot.emplace(frames.shots[i], groups.size());
-    if (added) groups.emplace_back();
-    groups[it->second].push_back(i);
-  }
   for (const std::vector<size_t>& group : groups) {
     double moved = 0, turned = 0;
     size_t observations = 0;
