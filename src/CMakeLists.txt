@@ -85,6 +85,7 @@ add_library(lvba_visual
   visual/tied_pose_cost.cc
   visual/visual_ba.cc
   visual/visual_ba_options.cc
+  visual/map_alignment.cc
 )
 target_link_libraries(lvba_visual PUBLIC lvba_core lvba_lidar lvba_image Ceres::ceres PRIVATE OpenMP::OpenMP_CXX)
 
@@ -103,6 +104,7 @@ add_library(lvba_pipeline
   pipeline/chunk_merge.cc
   pipeline/chunked_run.cc
   pipeline/visual_stage.cc
+  pipeline/alignment_stage.cc
 )
 target_link_libraries(lvba_pipeline PUBLIC lvba_core lvba_dataset lvba_lidar lvba_visual lvba_evaluation PRIVATE lvba_image
                       lvba_colmap_io yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -63,7 +63,7 @@ target_link_libraries(visual_tests PRIVATE GTest::gmock)
 target_link_libraries(visual_tests PRIVATE lvba_visual lvba_pipeline lvba_test_pipeline_support)
 # Whole visual BA runs on simulated streets (tens of seconds each).
 lvba_add_test(visual_ba_tests integration photometric_adjuster_test.cc visual_ba_test.cc visual_rig_error_test.cc visual_loop_test.cc
-              visual_rig_test.cc)
+              visual_rig_test.cc map_alignment_test.cc)
 target_link_libraries(visual_ba_tests PRIVATE lvba_visual lvba_pipeline lvba_test_pipeline_support)
 lvba_add_test(run_tests integration run_test.cc run_faults_test.cc degenerate_scene_test.cc trainer_outputs_test.cc)
 target_link_libraries(run_tests PRIVATE lvba_pipeline)

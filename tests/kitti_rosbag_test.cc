@@ -58,7 +58,8 @@ TEST(KittiRosbag, GivesTheKittiRawLoadersCamerasScansAndResult) {
   // Through the stages from both. After the LiDAR BA (and eq. 1) the cameras agree to millimetres
   // (measured 1.5 mm, 0.007 deg); the final PSNR within 0.3 dB (measured 0.02). The final cameras
   // agree to 2.4 cm only: the visual BA turns those millimetres into centimetres along the road on
-  // 12 frames, its weakly observed direction (docs/method.md), so they are held to 3 cm here.
+  // 12 frames, its weakly observed direction (docs/method.md); the map alignment after it makes
+  // that 3.8 cm / 0.059 deg (frames 0, 10), so they are held to 5 cm / 0.08 deg here.
   const std::string lvba = LVBA_BINARY;
   const std::string kitti_run = lvba + " run --dataset " + testing::KittiRawDrive() + " --frames 0:12";
   const std::string bag_run = lvba + " run --dataset " + bag + " --rig " + bag + ".rig.yaml";
@@ -80,7 +81,7 @@ TEST(KittiRosbag, GivesTheKittiRawLoadersCamerasScansAndResult) {
     ASSERT_EQ(lidar.exit_code, 0) << lidar.output;
   }
   expect_same_cameras("kitti_lidar_ba", "bag_lidar_ba", 0.005, 0.02);
-  expect_same_cameras("kitti", "bag", 0.03, 0.05);
+  expect_same_cameras("kitti", "bag", 0.05, 0.08);
   const auto psnr = [&](const std::string& name) {
     std::ifstream f(dir / name + "/report.json");
     return nlohmann::json::parse(f)["metrics"]["final"]["psnr"].get<double>();

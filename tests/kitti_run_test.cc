@@ -53,11 +53,13 @@ TEST(KittiRun, EndToEndImprovesOnTheOxtsPoses) {
   const double lidar_cameras = nlohmann::json::parse(g)["summary"]["psnr"].get<double>();
   const double exposure_part = lidar_cameras - m["after_lidar_ba"]["psnr"].get<double>();
   const double pose_part = m["final"]["psnr"].get<double>() - lidar_cameras;
-  // Measured: exposure part +0.79 dB, pose part -0.05 dB (all 51 frames: +1.04 / -0.07). The pose
-  // part's goal (>= +0.3 dB) is open (docs/method.md); this bound keeps it from getting worse than the
-  // build that first measured it split (-0.24 dB on all frames with splats).
+  // Measured: exposure part +0.79 dB, pose part +0.09 dB (all 51 frames: +1.04 / +0.06); the
+  // patch BA's cameras alone were -0.05 (-0.07), the map alignment after them adds +0.14 (+0.13).
+  // The pose part's goal (>= +0.3 dB) is open (docs/method.md).
   EXPECT_GT(exposure_part, 0.4) << lidar_cameras;
-  EXPECT_GT(pose_part, -0.15) << lidar_cameras;
+  EXPECT_GT(pose_part, 0.04) << lidar_cameras;
+  EXPECT_GT(m["final"]["psnr"].get<double>(), m["before_map_alignment"]["psnr"].get<double>() + 0.08)
+      << report["metrics"].dump();
 }
 
 }  // namespace

@@ -25,6 +25,9 @@ TEST(VisualLoop, GlobalScenePointsAlignTheRevisitBetter) {
   s.seed = 5;
   const Dataset d = testing::SimulateAndLoadAllFrames(s, dir / "loop");
   RunOptions with;
+  // The patch BA's global scene points are judged here; the map alignment after it (its own tests)
+  // would move both runs' cameras towards the same map.
+  with.alignment.enabled = false;
   RunOptions without = with;
   without.visual.global_points = false;
   const RunResult a = RunPipeline(d, with, dir / "with");

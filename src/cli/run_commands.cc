@@ -27,8 +27,8 @@ namespace {
 // Switches shared by run, demo and merge-chunks, applied over the config file.
 struct RunSwitches {
   std::string config;
-  bool no_global_points = false, no_exposure = false, skip_lidar_ba = false, skip_visual_ba = false, no_eval = false,
-       no_trainer_outputs = false;
+  bool no_global_points = false, no_exposure = false, skip_lidar_ba = false, skip_visual_ba = false,
+       no_map_alignment = false, no_eval = false, no_trainer_outputs = false;
   int threads = 0;
   bool quiet = false;
 };
@@ -47,6 +47,8 @@ const FlagSwitch kFlagSwitches[] = {
     {"--no-exposure", &RunSwitches::no_exposure, "no relative exposure times, all eps = 1 (w/o RET ablation)", true},
     {"--skip-lidar-ba", &RunSwitches::skip_lidar_ba, "keep the input LiDAR poses", true},
     {"--skip-visual-ba", &RunSwitches::skip_visual_ba, "stop after the LiDAR stage", true},
+    {"--no-map-alignment", &RunSwitches::no_map_alignment,
+     "no alignment of each image to the coloured LiDAR map after the visual BA (the patch BA's poses)", true},
     {"--no-eval", &RunSwitches::no_eval, "skip the before/after colorize-and-render evaluation", false},
     // Chunks get it always: the merge writes these once for the whole recording.
     {"--no-trainer-outputs", &RunSwitches::no_trainer_outputs,
@@ -83,6 +85,7 @@ RunOptions OptionsFrom(const RunSwitches& s) {
   if (s.no_exposure) o.visual.estimate_exposure = false;
   if (s.skip_lidar_ba) o.lidar.skip_ba = true;
   if (s.skip_visual_ba) o.skip_visual_ba = true;
+  if (s.no_map_alignment) o.alignment.enabled = false;
   if (s.no_eval) o.evaluate = false;
   if (s.no_trainer_outputs) {
     o.trainer.images = o.trainer.depths = o.trainer.transforms_json = false;
@@ -122,7 +125,7 @@ std::string Cell(const std::optional<EvaluationResult>& r, const char* what) {
 }
 
 void PrintTable(const RunResult& r) {
-  std::printf("\n%-34s %12s %15s %12s\n", "", "input", "after LiDAR BA", "final");
+  std::printf("\n%-34s %12s %15s %15s %12s\n", "", "input", "after LiDAR BA", "after patch BA", "final");
   const struct {
     const char* label;
     const char* key;
@@ -134,8 +137,9 @@ void PrintTable(const RunResult& r) {
               {"camera error, median (deg)", "r"},
               {"exposure error, median (%)", "eps"}};
   for (const auto& row : rows) {
-    std::printf("%-34s %12s %15s %12s\n", row.label, Cell(r.initial, row.key).c_str(),
-                Cell(r.after_lidar_ba, row.key).c_str(), Cell(r.final, row.key).c_str());
+    std::printf("%-34s %12s %15s %15s %12s\n", row.label, Cell(r.initial, row.key).c_str(),
+                Cell(r.after_lidar_ba, row.key).c_str(), Cell(r.before_map_alignment, row.key).c_str(),
+                Cell(r.final, row.key).c_str());
   }
   std::printf("\n");
 }

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "pipeline/alignment_stage.h"
 #include "pipeline/run_html_report.h"
 #include "pipeline/run_steps.h"
 #include "pipeline/run_report.h"
@@ -101,6 +102,31 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
                   result.extrinsic_correction.translation.norm(), result.extrinsic_correction_chi2,
                   result.extrinsic_correction_held ? ": not significant, held at identity" : "");
     log.Info(line);
+    // Each image is aligned alone, which would pull a rigid rig's cameras apart: a rigid rig keeps
+    // the patch BA's poses (docs/method.md, "Map alignment").
+    // Nor does it run when the patch BA found nothing to optimise: a scene without two views of
+    // one textured plane gives it nothing to align either, and the input poses stay.
+    const bool rigid_rig = d.rig.cameras.size() > 1 && options.visual.rig_rigid;
+    const bool align = options.alignment.enabled && !rigid_rig && visual->ba.nothing_to_optimise.empty();
+    if (options.alignment.enabled && !align) {
+      log.Info(rigid_rig ? "map alignment: skipped, visual.rig_rigid keeps the rig rigid"
+                         : "map alignment: skipped, the visual BA kept the input poses");
+    }
+    if (align && options.evaluate) {
+      StageClock clock("evaluate before map alignment", &result.timings, &log);
+      result.before_map_alignment = EvaluatePoses(d, result.world_from_lidar, result.world_from_cam, result.exposures,
+                                                  options.evaluation, "before map alignment", &log);
+    }
+    if (align) {
+      StageClock clock("map alignment", &result.timings, &log);
+      result.alignment = RunMapAlignment(d, result.world_from_lidar, result.extrinsic_correction, result.exposures,
+                                         options.lidar.min_range, options.alignment, &result.world_from_cam);
+      const MapAlignmentResult& a = *result.alignment;
+      std::snprintf(line, sizeof(line),
+                    "map alignment: %zu map voxels, %d LM iterations, mean cost %.1f -> %.1f, %zu images kept at input",
+                    a.map_voxels, a.iterations, a.cost_before, a.cost_after, a.kept_at_input.size());
+      log.Info(line);
+    }
     if (options.evaluate) {
       StageClock clock("evaluate final poses", &result.timings, &log);
       result.final = EvaluatePoses(d, result.world_from_lidar, result.world_from_cam, result.exposures,

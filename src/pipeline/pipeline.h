@@ -20,8 +20,11 @@ namespace lvba {
 struct RunResult {
   // The three evaluations (absent when evaluation is off, or the stage was skipped).
   std::optional<EvaluationResult> initial, after_lidar_ba, final;
+  // The patch BA's poses before the map alignment moved them (when it ran): each stage's part.
+  std::optional<EvaluationResult> before_map_alignment;
   std::vector<Rigid3d> world_from_cam, world_from_lidar;  // final
   std::vector<double> exposures;
+  std::optional<MapAlignmentResult> alignment;  // when it ran
   ExportCounts counts;
   size_t plane_voxels = 0, plane_points = 0, local_points = 0, global_points = 0, residual_blocks = 0;
   double plane_point_fraction = 0;

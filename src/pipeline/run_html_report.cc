@@ -45,7 +45,7 @@ std::string LineChart(const std::string& y_label, const std::vector<std::pair<st
   if (!(lo <= hi)) lo = 0, hi = 1;
   const double pad = std::max(1e-3, 0.05 * (hi - lo));
   lo -= pad, hi += pad;
-  const char* colours[] = {"#888888", "#1f77b4", "#d62728"};
+  const char* colours[] = {"#888888", "#1f77b4", "#2ca02c", "#d62728"};
   std::ostringstream s;
   s << "<svg width=\"" << w << "\" height=\"" << h << "\" font-family=\"sans-serif\" "
     << "font-size=\"11\"><rect width=\"100%\" height=\"100%\" fill=\"white\"/>"
@@ -56,14 +56,15 @@ std::string LineChart(const std::string& y_label, const std::vector<std::pair<st
     << ")</text><text x=\"" << m + 5 << "\" y=\"22\">" << Escape(y_label) << "</text>";
   for (size_t k = 0; k < series.size(); ++k) {
     const std::vector<double>& v = series[k].second;
-    s << "<polyline fill=\"none\" stroke-width=\"1.5\" stroke=\"" << colours[k % 3] << "\" points=\"";
+    if (v.empty()) continue;  // a stage that did not run
+    s << "<polyline fill=\"none\" stroke-width=\"1.5\" stroke=\"" << colours[k % 4] << "\" points=\"";
     for (size_t i = 0; i < v.size(); ++i) {
       if (!std::isfinite(v[i])) continue;
       const double x = m + (w - m - 10) * (n > 1 ? double(i) / (n - 1) : 0.5);
       const double y = (h - m) - (h - m - 10) * (v[i] - lo) / (hi - lo);
       s << x << "," << y << " ";
     }
-    s << "\"/><text x=\"" << w - 150 << "\" y=\"" << 20 + 14 * k << "\" fill=\"" << colours[k % 3] << "\">"
+    s << "\"/><text x=\"" << w - 150 << "\" y=\"" << 20 + 14 * k << "\" fill=\"" << colours[k % 4] << "\">"
       << Escape(series[k].first) << "</text>";
   }
   s << "</svg>";
@@ -89,13 +90,14 @@ void WriteHtmlReport(const std::string& path, const RunResult& r, const std::str
        "th:first-child,td:first-child{text-align:left}img{width:100%;image-rendering:pixelated}"
        "h2{margin-top:1.6em}</style></head><body>\n"
     << "<h1>lvba run</h1><p>" << Escape(title) << "</p>\n";
-  const std::optional<EvaluationResult>* evals[] = {&r.initial, &r.after_lidar_ba, &r.final};
+  const std::optional<EvaluationResult>* evals[] = {&r.initial, &r.after_lidar_ba, &r.before_map_alignment, &r.final};
   auto row = [&](const std::string& label, auto value) {
     s << "<tr><td>" << label << "</td>";
     for (const auto* e : evals) s << "<td>" << (*e ? value(**e) : std::string("-")) << "</td>";
     s << "</tr>\n";
   };
-  s << "<h2>Before and after</h2><table><tr><th></th><th>input</th><th>after LiDAR BA</th><th>final</th></tr>\n";
+  s << "<h2>Before and after</h2><table><tr><th></th><th>input</th><th>after LiDAR BA</th><th>after patch BA</th>"
+       "<th>final</th></tr>\n";
   row("PSNR (dB)", [](const EvaluationResult& e) { return Number(e.psnr, 2); });
   row("SSIM", [](const EvaluationResult& e) { return Number(e.ssim, 4); });
   row("coverage", [](const EvaluationResult& e) { return Number(e.coverage, 3); });
@@ -124,6 +126,7 @@ void WriteHtmlReport(const std::string& path, const RunResult& r, const std::str
   s << "</table>\n<h2>PSNR per frame</h2>\n"
     << LineChart("PSNR (dB)", {{"input", PsnrPerImage(r.initial)},
                                {"after LiDAR BA", PsnrPerImage(r.after_lidar_ba)},
+                               {"after patch BA", PsnrPerImage(r.before_map_alignment)},
                                {"final", PsnrPerImage(r.final)}})
     << "\n<h2>Relative exposure time</h2>\n"
     << LineChart("eps (first frame 1)", {{"estimated", r.exposures}}) << "\n";

@@ -7,6 +7,8 @@ std::string RunOptions::Check() const {
   if (!problem.empty()) return "lidar: " + problem;
   problem = visual.Check();
   if (!problem.empty()) return "visual: " + problem;
+  problem = alignment.Check();
+  if (!problem.empty()) return problem;
   problem = evaluation.Check();
   if (!problem.empty()) return "evaluation: " + problem;
   return trainer.Check();

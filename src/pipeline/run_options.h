@@ -7,6 +7,7 @@
 #include "evaluation/evaluator.h"
 #include "pipeline/lidar_stage.h"
 #include "pipeline/trainer_outputs.h"
+#include "visual/map_alignment.h"
 #include "visual/visual_ba_options.h"
 
 namespace lvba {
@@ -14,6 +15,7 @@ namespace lvba {
 struct RunOptions {
   LidarStageOptions lidar;
   VisualBAOptions visual;
+  MapAlignmentOptions alignment;  // after the visual BA (skipped with it)
   EvaluationOptions evaluation;
   bool skip_visual_ba = false;  // LiDAR BA and eq. (1) only
   bool evaluate = true;         // colorize-and-render PSNR/SSIM before and after each stage

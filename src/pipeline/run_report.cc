@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -30,6 +31,7 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
   nlohmann::json metrics, details;
   for (const auto& [key, eval] : {std::pair<const char*, const std::optional<EvaluationResult>*>{"initial", &r.initial},
                                   {"after_lidar_ba", &r.after_lidar_ba},
+                                  {"before_map_alignment", &r.before_map_alignment},
                                   {"final", &r.final}}) {
     const nlohmann::json e = Evaluation(*eval);
     metrics[key] = e.is_null() ? nlohmann::json(nullptr) : e["summary"];
@@ -87,6 +89,26 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
   }
   if (r.final_without_correction) {
     j["extrinsic_correction"]["final_without_correction"] = Evaluation(r.final_without_correction)["summary"];
+  }
+  if (r.alignment) {
+    const MapAlignmentResult& a = *r.alignment;
+    auto stats = [](std::vector<double> v) {
+      if (v.empty()) return nlohmann::json(nullptr);
+      std::sort(v.begin(), v.end());
+      return nlohmann::json({{"median", v[v.size() / 2]}, {"max", v.back()}});
+    };
+    double seen = 0;
+    for (size_t v : a.voxels_seen) seen += double(v) / std::max<size_t>(a.voxels_seen.size(), 1);
+    j["map_alignment"] = {{"map_voxels", a.map_voxels},
+                          {"lm_iterations", a.iterations},
+                          {"mean_voxels_seen", seen},
+                          {"mean_cost_before", a.cost_before},
+                          {"mean_cost_after", a.cost_after},
+                          {"images_kept_at_input", a.kept_at_input},
+                          {"moved_m", stats(a.moved_m)},
+                          {"turned_deg", stats(a.turned_deg)}};
+  } else {
+    j["map_alignment"] = nullptr;
   }
   nlohmann::json exposures = nlohmann::json::array();
   for (double e : r.exposures) exposures.push_back(e);

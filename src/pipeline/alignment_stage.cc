@@ -1,0 +1,73 @@
+#include "pipeline/alignment_stage.h"
+
+#include <algorithm>
+#include <map>
+
+#include "dataset/frame_scan.h"
+#include "geometry/timed_pose.h"
+#include "image/image_io.h"
+#include "util/error.h"
+#include "util/nearest_in_time.h"
+#include "util/progress.h"
+
+namespace lvba {
+
+MapAlignmentResult RunMapAlignment(const Dataset& dataset, const std::vector<Rigid3d>& world_from_lidar,
+                                   const Rigid3d& correction, const std::vector<double>& exposures, double min_range,
+                                   const MapAlignmentOptions& options, std::vector<Rigid3d>* world_from_cam) {
+  const std::string problem = options.Check();
+  if (!problem.empty()) throw OptionError(problem);
+  const size_t n = dataset.camera_frames.size(), m = dataset.lidar_frames.size();
+  std::vector<ImageRgb8> images(n);
+  std::vector<std::vector<Eigen::Vector3f>> scans(m);
+  {
+    Progress progress("alignment: read images and scans", n + m);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long i = 0; i < static_cast<long>(n + m); ++i) {
+      if (i < static_cast<long>(n)) {
+        images[i] = ReadImageRgb8(dataset.camera_frames[i].image_path);
+      } else {
+        const size_t s = i - n;
+        for (const LidarPoint& p : ReadFrameScan(dataset.lidar_frames[s]).points) {
+          if (p.Position().norm() >= min_range) scans[s].push_back((world_from_lidar[s] * p.Position()).cast<float>());
+        }
+      }
+      progress.Tick();
+    }
+  }
+  MapAlignmentInput input;
+  input.exposures = exposures;
+  for (size_t i = 0; i < n; ++i) {
+    input.images.push_back(&images[i]);
+    input.cameras.push_back(&dataset.CameraOf(i).camera);
+  }
+  // A scan is coloured by its nearest shot, that shot's images in rig order (as the judge does).
+  std::vector<size_t> frames(n);
+  for (size_t i = 0; i < n; ++i) frames[i] = i;
+  std::map<uint32_t, std::vector<size_t>> images_of_shot;
+  for (size_t i = 0; i < n; ++i) images_of_shot[dataset.camera_frames[i].shot].push_back(i);
+  for (auto& [shot, of_shot] : images_of_shot) {
+    std::sort(of_shot.begin(), of_shot.end(),
+              [&](size_t a, size_t b) { return dataset.camera_frames[a].camera < dataset.camera_frames[b].camera; });
+  }
+  for (size_t s = 0; s < m; ++s) {
+    input.scans_world.push_back(&scans[s]);
+    const size_t nearest =
+        NearestInTime(frames, dataset.lidar_frames[s].timestamp, [&](size_t i) { return dataset.camera_frames[i].timestamp; });
+    input.scan_images.push_back(images_of_shot.at(dataset.camera_frames[nearest].shot));
+  }
+  std::vector<TimedPose> trajectory;
+  for (size_t s = 0; s < m; ++s) trajectory.push_back({dataset.lidar_frames[s].timestamp, world_from_lidar[s]});
+  for (size_t i = 0; i < n; ++i) {
+    const Rigid3d world_from_cam_prior =
+        InterpolatePose(trajectory, dataset.camera_frames[i].timestamp) * dataset.CameraOf(i).lidar_from_cam * correction.Inverse();
+    input.prior_cam_from_world.push_back(world_from_cam_prior.Inverse());
+  }
+  std::vector<Rigid3d> cam_from_world;
+  for (const Rigid3d& pose : *world_from_cam) cam_from_world.push_back(pose.Inverse());
+  MapAlignmentResult result = AlignToColouredMap(input, cam_from_world, options);
+  for (size_t i = 0; i < n; ++i) (*world_from_cam)[i] = result.cam_from_world[i].Inverse();
+  return result;
+}
+
+}  // namespace lvba

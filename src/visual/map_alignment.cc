@@ -1,0 +1,481 @@
+#include "visual/map_alignment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+#include <Eigen/Dense>
+
+#include "geometry/voxel_key.h"
+#include "image/gaussian_blur.h"
+#include "image/image_pyramid.h"
+#include "util/progress.h"
+
+namespace lvba {
+namespace {
+
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+// An image stops when a step lowers its cost by less than this fraction (a hundredth of a dB).
+constexpr double kFunctionTolerance = 1e-4;
+
+// Voxel centroids of every scan point, and each point's voxel. Ids follow first appearance in scan
+// order, so they, and everything summed per voxel, do not depend on threads.
+struct VoxelGrid {
+  std::vector<Eigen::Vector3d> centre;
+  std::vector<Eigen::Vector3f> centre_f;  // the same, for the fast field-of-view cull
+  std::vector<std::vector<uint32_t>> voxel_of;  // per scan, per point
+};
+
+VoxelGrid BuildGrid(const MapAlignmentInput& input, double voxel_size) {
+  VoxelGrid grid;
+  std::unordered_map<VoxelKey, uint32_t, VoxelKeyHash> ids;
+  std::vector<int> counts;
+  grid.voxel_of.resize(input.scans_world.size());
+  for (size_t s = 0; s < input.scans_world.size(); ++s) {
+    const std::vector<Eigen::Vector3f>& scan = *input.scans_world[s];
+    grid.voxel_of[s].reserve(scan.size());
+    for (const Eigen::Vector3f& p : scan) {
+      const Eigen::Vector3d x = p.cast<double>();
+      auto [it, added] = ids.emplace(VoxelKeyOf(x, voxel_size), static_cast<uint32_t>(grid.centre.size()));
+      if (added) grid.centre.push_back(Eigen::Vector3d::Zero()), counts.push_back(0);
+      grid.centre[it->second] += x;
+      ++counts[it->second];
+      grid.voxel_of[s].push_back(it->second);
+    }
+  }
+  for (size_t v = 0; v < grid.centre.size(); ++v) grid.centre[v] /= counts[v];
+  for (const Eigen::Vector3d& c : grid.centre) grid.centre_f.push_back(c.cast<float>());
+  return grid;
+}
+
+// A conservative cone around the image grown by `margin` pixels, as bounds on x/z and y/z: most
+// map voxels are behind or beside a camera, and this test is cheaper than projecting them.
+class FieldOfView {
+ public:
+  FieldOfView(const Camera& camera, double margin) {
+    const double w = camera.width, h = camera.height;
+    for (const Eigen::Vector2d& corner : {Eigen::Vector2d(-margin, -margin), Eigen::Vector2d(w + margin, -margin),
+                                         Eigen::Vector2d(-margin, h + margin), Eigen::Vector2d(w + margin, h + margin),
+                                         Eigen::Vector2d(w / 2, -margin), Eigen::Vector2d(w / 2, h + margin),
+                                         Eigen::Vector2d(-margin, h / 2), Eigen::Vector2d(w + margin, h / 2)}) {
+      const Eigen::Vector3d ray = camera.CamFromImg(corner);
+      x_min_ = std::min(x_min_, float(ray.x() / ray.z())), x_max_ = std::max(x_max_, float(ray.x() / ray.z()));
+      y_min_ = std::min(y_min_, float(ray.y() / ray.z())), y_max_ = std::max(y_max_, float(ray.y() / ray.z()));
+    }
+  }
+  bool Contains(const Eigen::Vector3f& pc, double min_depth) const {
+    const float z = pc.z();
+    return z >= min_depth && pc.x() >= x_min_ * z && pc.x() <= x_max_ * z && pc.y() >= y_min_ * z && pc.y() <= y_max_ * z;
+  }
+
+ private:
+  float x_min_ = 1e9f, x_max_ = -1e9f, y_min_ = 1e9f, y_max_ = -1e9f;
+};
+
+FloatImage Blurred(const ImageRgb8& image, double sigma) {
+  FloatImage out;
+  out.width = image.width, out.height = image.height;
+  out.rgb.assign(image.data.begin(), image.data.end());
+  if (sigma > 0) GaussianBlurInPlace(&out.rgb, out.width, out.height, 3, sigma);
+  return out;
+}
+
+// Radiance sums per voxel over every coloured point, and each image's own share of them, so that
+// an image's target leaves its own colours out.
+struct MapColours {
+  std::vector<Eigen::Vector3d> sum;
+  std::vector<uint32_t> count;
+  struct Share {
+    uint32_t voxel = 0;
+    uint32_t count = 0;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  };
+  std::vector<std::vector<Share>> own;  // per image, sorted by voxel (walked alongside the voxels)
+};
+
+MapColours ColourMap(const MapAlignmentInput& input, const VoxelGrid& grid, const std::vector<FloatImage>& images,
+                     const std::vector<Rigid3d>& cam_from_world, const MapAlignmentOptions& options) {
+  struct Sample {
+    uint32_t voxel, image;
+    Eigen::Vector3d radiance;
+  };
+  const long scans = static_cast<long>(input.scans_world.size());
+  std::vector<std::vector<Sample>> per_scan(scans);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long s = 0; s < scans; ++s) {
+    const std::vector<Eigen::Vector3f>& scan = *input.scans_world[s];
+    const std::vector<size_t>& shot = input.scan_images[s];
+    for (size_t k = 0; k < scan.size(); ++k) {
+      const Eigen::Vector3d x = scan[k].cast<double>();
+      for (size_t c : shot) {
+        const Eigen::Vector3d pc = cam_from_world[c] * x;
+        if (pc.z() < options.min_depth) continue;
+        const Eigen::Vector2d px = input.cameras[c]->ImgFromCam(pc);
+        Eigen::Vector3d value;
+        if (!images[c].Sample(px.x(), px.y(), &value)) continue;
+        per_scan[s].push_back({grid.voxel_of[s][k], static_cast<uint32_t>(c), value / input.exposures[c]});
+        break;
+      }
+    }
+  }
+  MapColours colours;
+  colours.sum.assign(grid.centre.size(), Eigen::Vector3d::Zero());
+  colours.count.assign(grid.centre.size(), 0);
+  const size_t n = input.images.size();
+  std::vector<std::vector<const Sample*>> of_image(n);
+  for (const std::vector<Sample>& samples : per_scan) {
+    for (const Sample& p : samples) {
+      colours.sum[p.voxel] += p.radiance;
+      ++colours.count[p.voxel];
+      of_image[p.image].push_back(&p);
+    }
+  }
+  colours.own.resize(n);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long i = 0; i < static_cast<long>(n); ++i) {
+    std::vector<const Sample*>& samples = of_image[i];
+    // Stable: equal voxels keep scan order, so each share sums in the same order as `sum`.
+    std::stable_sort(samples.begin(), samples.end(), [](const Sample* a, const Sample* b) { return a->voxel < b->voxel; });
+    std::vector<MapColours::Share>& own = colours.own[i];
+    for (const Sample* p : samples) {
+      if (own.empty() || own.back().voxel != p->voxel) own.push_back({p->voxel, 0, Eigen::Vector3d::Zero()});
+      own.back().sum += p->radiance;
+      ++own.back().count;
+    }
+  }
+  return colours;
+}
+
+// Huber cost of a residual norm, and its IRLS weight.
+double HuberCost(double norm, double k) { return norm <= k ? norm * norm : 2 * k * norm - k * k; }
+double HuberWeight(double norm, double k) { return norm <= k ? 1.0 : k / norm; }
+
+struct Target {
+  Eigen::Vector3d xyz;       // world
+  Eigen::Vector3d radiance;  // the other images' mean
+};
+
+// The targets nearest the camera per pixel (the judge's one-pixel z-buffer).
+std::vector<uint32_t> VisibleTargets(const std::vector<Target>& targets, const Camera& camera, const Rigid3d& cam_from_world,
+                                     double min_depth, int stride, std::vector<float>* depth, std::vector<int>* winner) {
+  const int w = static_cast<int>(camera.width), h = static_cast<int>(camera.height);
+  depth->assign(size_t(w) * h, std::numeric_limits<float>::infinity());
+  winner->assign(size_t(w) * h, -1);
+  const Eigen::Matrix3d rotation = cam_from_world.rotation.toRotationMatrix();
+  for (size_t i = 0; i < targets.size(); ++i) {
+    const Eigen::Vector3d pc = rotation * targets[i].xyz + cam_from_world.translation;
+    if (pc.z() < min_depth) continue;
+    const Eigen::Vector2d px = camera.ImgFromCam(pc);
+    if (!(px.x() >= 0 && px.y() >= 0 && px.x() < w && px.y() < h)) continue;
+    const size_t k = size_t(px.y()) * w + size_t(px.x());
+    const float z = static_cast<float>(pc.z());
+    if (z < (*depth)[k]) (*depth)[k] = z, (*winner)[k] = static_cast<int>(i);
+  }
+  std::vector<uint32_t> visible;
+  for (int y = 0; y < h; y += stride) {
+    for (int x = 0; x < w; x += stride) {
+      const int k = (*winner)[size_t(y) * w + x];
+      if (k >= 0) visible.push_back(static_cast<uint32_t>(k));
+    }
+  }
+  return visible;
+}
+
+// Cost of `visible` at a pose; with `h`/`g`, also the Gauss-Newton system of the left perturbation
+// (phi, rho) of cam_from_world. A target that leaves the image costs as a residual of 2 * huber.
+double Linearise(const std::vector<Target>& targets, const std::vector<uint32_t>& visible, const FloatImage& image,
+                 const Camera& camera, double exposure, const Rigid3d& cam_from_world, const MapAlignmentOptions& options,
+                 Matrix6d* h, Vector6d* g) {
+  const double k = options.huber;
+  const double outside = HuberCost(2 * k, k);
+  if (h != nullptr) h->setZero(), g->setZero();
+  double cost = 0;
+  const Eigen::Matrix3d rotation = cam_from_world.rotation.toRotationMatrix();
+  for (uint32_t t : visible) {
+    const Eigen::Vector3d pc = rotation * targets[t].xyz + cam_from_world.translation;
+    if (pc.z() < options.min_depth) {
+      cost += outside;
+      continue;
+    }
+    Eigen::Matrix<double, 2, 3> d_px_d_pc;
+    const Eigen::Vector2d px = camera.ImgFromCam(pc, h != nullptr ? &d_px_d_pc : nullptr);
+    Eigen::Vector3d value, dx, dy;
+    if (!image.Sample(px.x(), px.y(), &value, &dx, &dy)) {
+      cost += outside;
+      continue;
+    }
+    const Eigen::Vector3d r = value - exposure * targets[t].radiance;
+    const double norm = r.norm();
+    cost += HuberCost(norm, k);
+    if (h == nullptr) continue;
+    Eigen::Matrix<double, 3, 2> d_value_d_px;
+    d_value_d_px << dx, dy;
+    Eigen::Matrix<double, 3, 6> d_pc_d_xi;
+    d_pc_d_xi << -SkewSymmetric(pc), Eigen::Matrix3d::Identity();
+    const Eigen::Matrix<double, 3, 6> j = d_value_d_px * d_px_d_pc * d_pc_d_xi;
+    const double w = HuberWeight(norm, k);
+    h->noalias() += w * j.transpose() * j;
+    g->noalias() += w * j.transpose() * r;
+  }
+  return cost;
+}
+
+Rigid3d Perturbed(const Rigid3d& cam_from_world, const Vector6d& delta) {
+  const Eigen::Quaterniond q = ExpSO3(delta.head<3>());
+  return Rigid3d((q * cam_from_world.rotation).normalized(), q * cam_from_world.translation + delta.tail<3>());
+}
+
+struct ImageOutcome {
+  Rigid3d pose;
+  size_t visible = 0;
+  double cost_before = 0, cost_after = 0;
+  int iterations = 0;
+};
+
+// |r|^2 of every visible target that stays in the image, at a pose.
+std::vector<double> ResidualNormsSquared(const std::vector<Target>& targets, const std::vector<uint32_t>& visible,
+                                         const FloatImage& image, const Camera& camera, double exposure,
+                                         const Rigid3d& cam_from_world, const MapAlignmentOptions& options) {
+  std::vector<double> out;
+  out.reserve(visible.size());
+  for (uint32_t t : visible) {
+    const Eigen::Vector3d pc = cam_from_world * targets[t].xyz;
+    if (pc.z() < options.min_depth) continue;
+    const Eigen::Vector2d px = camera.ImgFromCam(pc);
+    Eigen::Vector3d value;
+    if (image.Sample(px.x(), px.y(), &value)) out.push_back((value - exposure * targets[t].radiance).squaredNorm());
+  }
+  return out;
+}
+
+// The pose prior's residual (phi, rho): the rotation from the prior and the camera centre's offset
+// from the prior's, both in the camera's axes, each divided by its sigma; its Jacobian in the
+// left perturbation is diagonal, 1 / sigma, to first order (the cross term rho x dphi is dropped).
+Vector6d PriorResidual(const Rigid3d& pose, const Rigid3d& prior, const MapAlignmentOptions& options) {
+  Vector6d r;
+  const Eigen::AngleAxisd turn(pose.rotation * prior.rotation.inverse());
+  r.head<3>() = turn.angle() * turn.axis() / (options.prior_rotation_deg * M_PI / 180);
+  r.tail<3>() = -(pose.rotation * (pose.OriginInSource() - prior.OriginInSource())) / options.prior_translation_m;
+  return r;
+}
+
+ImageOutcome AlignImage(const std::vector<Target>& targets, const FloatImage& image, const Camera& camera, double exposure,
+                        const Rigid3d& start, const Rigid3d* prior, double blur_sigma, const MapAlignmentOptions& options) {
+  ImageOutcome out;
+  out.pose = start;
+  std::vector<float> depth;
+  std::vector<int> winner;
+  double lambda = 1e-4;
+  // Which voxel is nearest per pixel is decided once, at the round's start: the steps are of a
+  // pixel or less, and a fixed set keeps the LM's costs comparable.
+  // A blurred level's neighbouring pixels repeat each other: every stride-th pixel (stride the
+  // blur sigma, rounded down) carries the same information at a fraction of the cost.
+  const int stride = std::max(1, static_cast<int>(blur_sigma));
+  const std::vector<uint32_t> visible =
+      VisibleTargets(targets, camera, out.pose, options.min_depth, stride, &depth, &winner);
+  out.visible = visible.size();
+  if (visible.size() < size_t(options.min_voxels)) return out;
+  // The photometric term in units of its own noise: the measured residual variance per channel
+  // (median of a 3-channel chi-square is 2.37 sigma^2) times the pixels one blurred sample spans,
+  // since neighbouring voxels' residuals are not independent. Only then can the prior weigh
+  // against it: it holds the directions the map does not observe (along a straight street).
+  double weight = 1.0;
+  Vector6d prior_jacobian;  // diagonal: the whitened residual's
+  prior_jacobian << Eigen::Vector3d::Constant(180 / M_PI / options.prior_rotation_deg),
+      Eigen::Vector3d::Constant(1 / options.prior_translation_m);
+  if (prior != nullptr) {
+    std::vector<double> squared = ResidualNormsSquared(targets, visible, image, camera, exposure, out.pose, options);
+    if (squared.empty()) return out;
+    std::nth_element(squared.begin(), squared.begin() + squared.size() / 2, squared.end());
+    const double variance = std::max(squared[squared.size() / 2] / 2.37, 1.0);
+    const double footprint = std::pow(2 * std::max(blur_sigma, 0.5) + 1, 2);
+    weight = stride * stride / (variance * footprint);
+  }
+  auto total = [&](double photometric, const Rigid3d& pose) {
+    double c = weight * photometric;
+    if (prior != nullptr) c += PriorResidual(pose, *prior, options).squaredNorm();
+    return c;
+  };
+  for (int it = 0; it < options.max_iterations; ++it) {
+    Matrix6d h;
+    Vector6d g;
+    const double photometric = Linearise(targets, visible, image, camera, exposure, out.pose, options, &h, &g);
+    const double cost = total(photometric, out.pose);
+    h *= weight, g *= weight;
+    if (prior != nullptr) {
+      h.diagonal() += prior_jacobian.cwiseAbs2();
+      g += prior_jacobian.cwiseProduct(PriorResidual(out.pose, *prior, options));
+    }
+    if (it == 0) out.cost_before = photometric / visible.size();
+    out.cost_after = photometric / visible.size();
+    ++out.iterations;
+    bool accepted = false;
+    for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
+      Matrix6d damped = h;
+      damped.diagonal() += lambda * h.diagonal();
+      const Vector6d delta = -damped.ldlt().solve(g);
+      if (!delta.allFinite()) break;
+      const Rigid3d trial = Perturbed(out.pose, delta);
+      const double trial_photometric = Linearise(targets, visible, image, camera, exposure, trial, options, nullptr, nullptr);
+      const double trial_cost = total(trial_photometric, trial);
+      if (trial_cost < cost) {
+        out.pose = trial;
+        out.cost_after = trial_photometric / visible.size();
+        lambda = std::max(lambda * 0.3, 1e-7);
+        accepted = true;
+        if (cost - trial_cost < kFunctionTolerance * cost) return out;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!accepted) break;
+  }
+  return out;
+}
+
+// Removes the mean of the cameras' deviations from their priors (left perturbations, camera
+// axes) over each image's window of +-window/2 images (all images when window is 0): turns each
+// camera about its centre by minus the window's mean rotation, then shifts it by minus the mean
+// centre offset. Colour consistency barely sees cameras moving together (the colours move with
+// them), so small biases (the blur of far views against near ones) accumulate there over the
+// rounds; the LiDAR and the extrinsic calibration know where the cameras are as a group.
+void HoldMeanDeviation(const std::vector<Rigid3d>& priors, bool rotation, bool translation, int window,
+                       std::vector<Rigid3d>* cam_from_world) {
+  const long n = static_cast<long>(priors.size());
+  const long half = window > 0 ? window / 2 : n;
+  auto window_mean = [&](const std::vector<Eigen::Vector3d>& values, long i) {
+    const long first = std::max(0l, i - half), last = std::min(n - 1, i + half);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (long k = first; k <= last; ++k) mean += values[k];
+    return Eigen::Vector3d(mean / double(last - first + 1));
+  };
+  if (rotation) {
+    std::vector<Eigen::Vector3d> turns;
+    for (long i = 0; i < n; ++i) {
+      const Eigen::AngleAxisd turn((*cam_from_world)[i].rotation * priors[i].rotation.inverse());
+      turns.push_back(turn.angle() * turn.axis());
+    }
+    for (long i = 0; i < n; ++i) {
+      Vector6d undo = Vector6d::Zero();
+      undo.head<3>() = -window_mean(turns, i);
+      (*cam_from_world)[i] = Perturbed((*cam_from_world)[i], undo);
+    }
+  }
+  if (translation) {
+    std::vector<Eigen::Vector3d> offsets;
+    for (long i = 0; i < n; ++i) {
+      const Rigid3d& pose = (*cam_from_world)[i];
+      offsets.push_back(pose.rotation * (pose.OriginInSource() - priors[i].OriginInSource()));
+    }
+    // A centre moved by -R^T mean in the world is a translation changed by +mean in camera axes.
+    for (long i = 0; i < n; ++i) (*cam_from_world)[i].translation += window_mean(offsets, i);
+  }
+}
+
+}  // namespace
+
+std::string MapAlignmentOptions::Check() const {
+  if (!(voxel_size > 0)) return "alignment.voxel_size must be positive";
+  if (!(min_depth > 0)) return "alignment.min_depth must be positive";
+  if (blur_sigmas.empty()) return "alignment.blur_sigmas needs at least one level";
+  for (double s : blur_sigmas) {
+    if (!(s >= 0)) return "alignment.blur_sigmas must be >= 0";
+  }
+  if (rounds_per_level < 1) return "alignment.rounds_per_level must be >= 1";
+  if (max_iterations < 1) return "alignment.max_iterations must be >= 1";
+  if (min_voxels < 1) return "alignment.min_voxels must be >= 1";
+  if (hold_window < 0) return "alignment.hold_window must be >= 0 (0: all images)";
+  if (!(huber > 0)) return "alignment.huber must be positive";
+  if (!(prior_translation_m > 0) || !(prior_rotation_deg > 0)) return "alignment.prior_translation_m and prior_rotation_deg must be positive";
+  if (!(max_translation > 0) || !(max_rotation_deg > 0)) return "alignment.max_translation and max_rotation_deg must be positive";
+  return "";
+}
+
+MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std::vector<Rigid3d>& cam_from_world,
+                                      const MapAlignmentOptions& options) {
+  const size_t n = input.images.size();
+  MapAlignmentResult result;
+  result.cam_from_world = cam_from_world;
+  result.voxels_seen.assign(n, 0);
+  const VoxelGrid grid = BuildGrid(input, options.voxel_size);
+  result.map_voxels = grid.centre.size();
+  const int levels = static_cast<int>(options.blur_sigmas.size());
+  std::vector<double> cost_before(n, 0), cost_after(n, 0);
+  Progress progress("alignment: images aligned to the coloured map", n * levels * options.rounds_per_level);
+  for (int level = 0; level < levels; ++level) {
+    std::vector<FloatImage> images(n);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long i = 0; i < static_cast<long>(n); ++i) images[i] = Blurred(*input.images[i], options.blur_sigmas[level]);
+    for (int round = 0; round < options.rounds_per_level; ++round) {
+      const MapColours colours = ColourMap(input, grid, images, result.cam_from_world, options);
+      std::vector<ImageOutcome> outcomes(n);
+#pragma omp parallel for schedule(dynamic, 1)
+      for (long i = 0; i < static_cast<long>(n); ++i) {
+        // The other images' colours of every voxel in front of this camera.
+        std::vector<Target> targets;
+        const Eigen::Matrix3d rotation = result.cam_from_world[i].rotation.toRotationMatrix();
+        const Camera& camera = *input.cameras[i];
+        const double margin = 0.1 * std::max(camera.width, camera.height);
+        const FieldOfView fov(camera, 2 * margin);
+        const Eigen::Matrix3f rotation_f = rotation.cast<float>();
+        const Eigen::Vector3f translation_f = result.cam_from_world[i].translation.cast<float>();
+        const std::vector<MapColours::Share>& own = colours.own[i];
+        size_t next_own = 0;  // the first own share with voxel >= v
+        for (size_t v = 0; v < grid.centre.size(); ++v) {
+          if (colours.count[v] == 0) continue;
+          if (!fov.Contains(rotation_f * grid.centre_f[v] + translation_f, options.min_depth)) continue;
+          const Eigen::Vector3d pc = rotation * grid.centre[v] + result.cam_from_world[i].translation;
+          const Eigen::Vector2d px = camera.ImgFromCam(pc);
+          if (px.x() < -margin || px.y() < -margin || px.x() > camera.width + margin || px.y() > camera.height + margin) continue;
+          uint32_t count = colours.count[v];
+          Eigen::Vector3d sum = colours.sum[v];
+          while (next_own < own.size() && own[next_own].voxel < v) ++next_own;
+          if (next_own < own.size() && own[next_own].voxel == v) count -= own[next_own].count, sum -= own[next_own].sum;
+          if (count == 0) continue;
+          targets.push_back({grid.centre[v], sum / count});
+        }
+        const Rigid3d* prior = input.prior_cam_from_world.empty() ? nullptr : &input.prior_cam_from_world[i];
+        outcomes[i] = AlignImage(targets, images[i], camera, input.exposures[i], result.cam_from_world[i], prior,
+                                 options.blur_sigmas[level], options);
+        progress.Tick();
+      }
+      for (size_t i = 0; i < n; ++i) {
+        result.cam_from_world[i] = outcomes[i].pose;
+        result.voxels_seen[i] = outcomes[i].visible;
+        result.iterations += outcomes[i].iterations;
+        if (level == levels - 1 && round == 0) cost_before[i] = outcomes[i].cost_before;
+        if (level == levels - 1) cost_after[i] = outcomes[i].cost_after;
+      }
+      if (!input.prior_cam_from_world.empty()) {
+        HoldMeanDeviation(input.prior_cam_from_world, options.hold_mean_rotation, options.hold_mean_translation,
+                          options.hold_window, &result.cam_from_world);
+      }
+    }
+  }
+  double before = 0, after = 0;
+  size_t counted = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Rigid3d& start = cam_from_world[i];
+    const Rigid3d& end = result.cam_from_world[i];
+    const bool too_far = (end.OriginInSource() - start.OriginInSource()).norm() > options.max_translation ||
+                         RotationDifferenceDeg(end.rotation, start.rotation) > options.max_rotation_deg;
+    if (too_far || result.voxels_seen[i] < size_t(options.min_voxels)) {
+      result.cam_from_world[i] = start;
+      result.kept_at_input.push_back(i);
+      continue;
+    }
+    before += cost_before[i], after += cost_after[i];
+    ++counted;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    result.moved_m.push_back((result.cam_from_world[i].OriginInSource() - cam_from_world[i].OriginInSource()).norm());
+    result.turned_deg.push_back(RotationDifferenceDeg(result.cam_from_world[i].rotation, cam_from_world[i].rotation));
+  }
+  if (counted > 0) result.cost_before = before / counted, result.cost_after = after / counted;
+  return result;
+}
+
+}  // namespace lvba
