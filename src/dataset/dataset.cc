@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <numeric>
 #include <set>
 
@@ -54,6 +55,25 @@ std::vector<std::string> DatasetInputPaths(const Dataset& dataset) {
   paths.insert(paths.end(), folders.begin(), folders.end());
   paths.insert(paths.end(), dataset.outside_files.begin(), dataset.outside_files.end());
   return paths;
+}
+
+std::vector<std::vector<size_t>> NearestShotImagesOfScans(const Dataset& dataset, const std::vector<bool>& use_camera) {
+  std::vector<size_t> used;  // in time order
+  for (size_t i = 0; i < dataset.camera_frames.size(); ++i) {
+    if (use_camera[i]) used.push_back(i);
+  }
+  std::map<uint32_t, std::vector<size_t>> images_of_shot;
+  for (size_t i : used) images_of_shot[dataset.camera_frames[i].shot].push_back(i);
+  for (auto& [shot, images] : images_of_shot) {
+    std::sort(images.begin(), images.end(),
+              [&](size_t a, size_t b) { return dataset.camera_frames[a].camera < dataset.camera_frames[b].camera; });
+  }
+  std::vector<std::vector<size_t>> out;
+  for (const LidarFrame& frame : dataset.lidar_frames) {
+    const size_t nearest = NearestInTime(used, frame.timestamp, [&](size_t i) { return dataset.camera_frames[i].timestamp; });
+    out.push_back(images_of_shot.at(dataset.camera_frames[used[nearest]].shot));
+  }
+  return out;
 }
 
 }  // namespace lvba

@@ -84,6 +84,11 @@ struct Dataset {
 // Every loader calls it last.
 void SortImagesAndNumberShots(Dataset* dataset);
 
+// Per LiDAR frame: the images (camera frame indices) of the shot nearest it in time among the
+// images with `use_camera[i]`, in rig camera order: the camera frames that colour that scan. At
+// least one image must be used.
+std::vector<std::vector<size_t>> NearestShotImagesOfScans(const Dataset& dataset, const std::vector<bool>& use_camera);
+
 // root, the folders of every image and scan, and outside_files.
 std::vector<std::string> DatasetInputPaths(const Dataset& dataset);
 

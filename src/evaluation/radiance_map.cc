@@ -2,13 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <unordered_map>
 
 #include "geometry/voxel_key.h"
 #include "image/image_io.h"
 #include "dataset/frame_scan.h"
-#include "util/nearest_in_time.h"
 #include "util/progress.h"
 
 namespace lvba {
@@ -36,17 +34,7 @@ std::string RadianceMapOptions::Check() const {
 RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>& world_from_lidar,
                              const std::vector<Rigid3d>& world_from_cam, const std::vector<double>& exposures,
                              const std::vector<bool>& use_camera, const RadianceMapOptions& options) {
-  std::vector<size_t> cameras;  // evaluated camera frames, in time order
-  for (size_t i = 0; i < dataset.camera_frames.size(); ++i) {
-    if (use_camera[i]) cameras.push_back(i);
-  }
-  // Each shot's evaluated images in rig camera order, once: the scans look them up.
-  std::map<uint32_t, std::vector<size_t>> images_of_shot;
-  for (size_t i : cameras) images_of_shot[dataset.camera_frames[i].shot].push_back(i);
-  for (auto& [shot, images] : images_of_shot) {
-    std::sort(images.begin(), images.end(),
-              [&](size_t a, size_t b) { return dataset.camera_frames[a].camera < dataset.camera_frames[b].camera; });
-  }
+  const std::vector<std::vector<size_t>> shots = NearestShotImagesOfScans(dataset, use_camera);
   const int n = static_cast<int>(dataset.lidar_frames.size());
   std::vector<std::vector<ColouredPoint>> per_scan(n);
   Progress progress("eval: colourise scans", n);
@@ -55,8 +43,7 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
     const LidarFrame& frame = dataset.lidar_frames[s];
     // The nearest shot's images (one per rig camera); a point takes its colour from the first
     // camera, in rig order, whose image it falls in.
-    const size_t nearest = NearestInTime(cameras, frame.timestamp, [&](size_t i) { return dataset.camera_frames[i].timestamp; });
-    const std::vector<size_t>& shot = images_of_shot.at(dataset.camera_frames[cameras[nearest]].shot);
+    const std::vector<size_t>& shot = shots[s];
     std::vector<ImageRgb8> images;
     std::vector<Rigid3d> cam_from_lidar;
     for (size_t c : shot) {

@@ -1,13 +1,9 @@
 #include "pipeline/alignment_stage.h"
 
-#include <algorithm>
-#include <map>
-
 #include "dataset/frame_scan.h"
-#include "geometry/timed_pose.h"
 #include "image/image_io.h"
+#include "pipeline/visual_stage.h"
 #include "util/error.h"
-#include "util/nearest_in_time.h"
 #include "util/progress.h"
 
 namespace lvba {
@@ -42,26 +38,11 @@ MapAlignmentResult RunMapAlignment(const Dataset& dataset, const std::vector<Rig
     input.cameras.push_back(&dataset.CameraOf(i).camera);
   }
   // A scan is coloured by its nearest shot, that shot's images in rig order (as the judge does).
-  std::vector<size_t> frames(n);
-  for (size_t i = 0; i < n; ++i) frames[i] = i;
-  std::map<uint32_t, std::vector<size_t>> images_of_shot;
-  for (size_t i = 0; i < n; ++i) images_of_shot[dataset.camera_frames[i].shot].push_back(i);
-  for (auto& [shot, of_shot] : images_of_shot) {
-    std::sort(of_shot.begin(), of_shot.end(),
-              [&](size_t a, size_t b) { return dataset.camera_frames[a].camera < dataset.camera_frames[b].camera; });
-  }
-  for (size_t s = 0; s < m; ++s) {
-    input.scans_world.push_back(&scans[s]);
-    const size_t nearest =
-        NearestInTime(frames, dataset.lidar_frames[s].timestamp, [&](size_t i) { return dataset.camera_frames[i].timestamp; });
-    input.scan_images.push_back(images_of_shot.at(dataset.camera_frames[nearest].shot));
-  }
-  std::vector<TimedPose> trajectory;
-  for (size_t s = 0; s < m; ++s) trajectory.push_back({dataset.lidar_frames[s].timestamp, world_from_lidar[s]});
-  for (size_t i = 0; i < n; ++i) {
-    const Rigid3d world_from_cam_prior =
-        InterpolatePose(trajectory, dataset.camera_frames[i].timestamp) * dataset.CameraOf(i).lidar_from_cam * correction.Inverse();
-    input.prior_cam_from_world.push_back(world_from_cam_prior.Inverse());
+  input.scan_images = NearestShotImagesOfScans(dataset, std::vector<bool>(n, true));
+  for (size_t s = 0; s < m; ++s) input.scans_world.push_back(&scans[s]);
+  // cam_from_world of world_from_lidar * lidar_from_cam * D^-1 is D * (the LiDAR's prior).
+  for (const Rigid3d& prior : LidarCameraPriors(dataset, world_from_lidar)) {
+    input.prior_cam_from_world.push_back(correction * prior);
   }
   std::vector<Rigid3d> cam_from_world;
   for (const Rigid3d& pose : *world_from_cam) cam_from_world.push_back(pose.Inverse());

@@ -10,10 +10,10 @@ namespace lvba {
 
 namespace {
 
-std::vector<TimedPose> LidarTrajectory(const Dataset& dataset, const LidarStageResult& lidar) {
+std::vector<TimedPose> LidarTrajectory(const Dataset& dataset, const std::vector<Rigid3d>& world_from_lidar) {
   std::vector<TimedPose> trajectory;
   for (size_t j = 0; j < dataset.lidar_frames.size(); ++j) {
-    trajectory.push_back({dataset.lidar_frames[j].timestamp, lidar.world_from_lidar[j]});
+    trajectory.push_back({dataset.lidar_frames[j].timestamp, world_from_lidar[j]});
   }
   return trajectory;
 }
@@ -40,11 +40,21 @@ VisualFrames LoadVisualFrames(const Dataset& dataset, const LidarStageResult& li
       progress.Tick();
     }
   }
-  const std::vector<TimedPose> trajectory = LidarTrajectory(dataset, lidar);
+  const std::vector<TimedPose> trajectory = LidarTrajectory(dataset, lidar.world_from_lidar);
   for (const CameraFrame& frame : dataset.camera_frames) {
     frames.nearest_lidar.push_back(static_cast<uint32_t>(NearestPoseIndex(trajectory, frame.timestamp)));
   }
   return frames;
+}
+
+std::vector<Rigid3d> LidarCameraPriors(const Dataset& dataset, const std::vector<Rigid3d>& world_from_lidar) {
+  const std::vector<TimedPose> trajectory = LidarTrajectory(dataset, world_from_lidar);
+  std::vector<Rigid3d> priors;
+  for (size_t i = 0; i < dataset.camera_frames.size(); ++i) {
+    const double t = dataset.camera_frames[i].timestamp;
+    priors.push_back((InterpolatePose(trajectory, t) * dataset.CameraOf(i).lidar_from_cam).Inverse());
+  }
+  return priors;
 }
 
 VisualStageResult RunVisualStage(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options) {
@@ -52,13 +62,9 @@ VisualStageResult RunVisualStage(const Dataset& dataset, const LidarStageResult&
   if (!problem.empty()) throw OptionError(problem);
   const size_t n = dataset.camera_frames.size();
   const VisualFrames frames = LoadVisualFrames(dataset, lidar, options);
-  const std::vector<TimedPose> lidar_trajectory = LidarTrajectory(dataset, lidar);
-  std::vector<Rigid3d> initial(n), priors(n);
-  for (size_t i = 0; i < n; ++i) {
-    const double t = dataset.camera_frames[i].timestamp;
-    initial[i] = lidar.world_from_cam[i].Inverse();
-    priors[i] = (InterpolatePose(lidar_trajectory, t) * dataset.CameraOf(i).lidar_from_cam).Inverse();
-  }
+  const std::vector<Rigid3d> priors = LidarCameraPriors(dataset, lidar.world_from_lidar);
+  std::vector<Rigid3d> initial(n);
+  for (size_t i = 0; i < n; ++i) initial[i] = lidar.world_from_cam[i].Inverse();
   VisualStageResult result;
   result.ba = RunVisualBA(frames, initial, priors, options);
   for (size_t i = 0; i < n; ++i) {

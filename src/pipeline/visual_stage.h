@@ -22,6 +22,10 @@ struct VisualStageResult {
 // (pointers into `dataset` and `lidar`, which must outlive the result).
 VisualFrames LoadVisualFrames(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options);
 
+// Per camera frame, where the LiDAR puts the camera: the LiDAR trajectory (world_from_lidar per
+// LiDAR frame) interpolated at the image time, times its camera's lidar_from_cam; cam_from_world.
+std::vector<Rigid3d> LidarCameraPriors(const Dataset& dataset, const std::vector<Rigid3d>& world_from_lidar);
+
 VisualStageResult RunVisualStage(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options);
 
 }  // namespace lvba

@@ -11,6 +11,7 @@
 #include "image/gaussian_blur.h"
 #include "image/image_pyramid.h"
 #include "util/progress.h"
+#include "visual/pose_manifold.h"
 
 namespace lvba {
 namespace {
@@ -185,10 +186,11 @@ std::vector<uint32_t> VisibleTargets(const std::vector<Target>& targets, const C
 }
 
 // Cost of `visible` at a pose; with `h`/`g`, also the Gauss-Newton system of the left perturbation
-// (phi, rho) of cam_from_world. A target that leaves the image costs as a residual of 2 * huber.
+// (phi, rho) of cam_from_world; with `squared_norms`, each in-image residual's |r|^2. A target
+// that leaves the image costs as a residual of 2 * huber.
 double Linearise(const std::vector<Target>& targets, const std::vector<uint32_t>& visible, const FloatImage& image,
                  const Camera& camera, double exposure, const Rigid3d& cam_from_world, const MapAlignmentOptions& options,
-                 Matrix6d* h, Vector6d* g) {
+                 Matrix6d* h, Vector6d* g, std::vector<double>* squared_norms = nullptr) {
   const double k = options.huber;
   const double outside = HuberCost(2 * k, k);
   if (h != nullptr) h->setZero(), g->setZero();
@@ -210,6 +212,7 @@ double Linearise(const std::vector<Target>& targets, const std::vector<uint32_t>
     const Eigen::Vector3d r = value - exposure * targets[t].radiance;
     const double norm = r.norm();
     cost += HuberCost(norm, k);
+    if (squared_norms != nullptr) squared_norms->push_back(norm * norm);
     if (h == nullptr) continue;
     Eigen::Matrix<double, 3, 2> d_value_d_px;
     d_value_d_px << dx, dy;
@@ -223,10 +226,6 @@ double Linearise(const std::vector<Target>& targets, const std::vector<uint32_t>
   return cost;
 }
 
-Rigid3d Perturbed(const Rigid3d& cam_from_world, const Vector6d& delta) {
-  const Eigen::Quaterniond q = ExpSO3(delta.head<3>());
-  return Rigid3d((q * cam_from_world.rotation).normalized(), q * cam_from_world.translation + delta.tail<3>());
-}
 
 struct ImageOutcome {
   Rigid3d pose;
@@ -234,22 +233,6 @@ struct ImageOutcome {
   double cost_before = 0, cost_after = 0;
   int iterations = 0;
 };
-
-// |r|^2 of every visible target that stays in the image, at a pose.
-std::vector<double> ResidualNormsSquared(const std::vector<Target>& targets, const std::vector<uint32_t>& visible,
-                                         const FloatImage& image, const Camera& camera, double exposure,
-                                         const Rigid3d& cam_from_world, const MapAlignmentOptions& options) {
-  std::vector<double> out;
-  out.reserve(visible.size());
-  for (uint32_t t : visible) {
-    const Eigen::Vector3d pc = cam_from_world * targets[t].xyz;
-    if (pc.z() < options.min_depth) continue;
-    const Eigen::Vector2d px = camera.ImgFromCam(pc);
-    Eigen::Vector3d value;
-    if (image.Sample(px.x(), px.y(), &value)) out.push_back((value - exposure * targets[t].radiance).squaredNorm());
-  }
-  return out;
-}
 
 // The pose prior's residual (phi, rho): the rotation from the prior and the camera centre's offset
 // from the prior's, both in the camera's axes, each divided by its sigma; its Jacobian in the
@@ -287,7 +270,8 @@ ImageOutcome AlignImage(const std::vector<Target>& targets, const FloatImage& im
   prior_jacobian << Eigen::Vector3d::Constant(180 / M_PI / options.prior_rotation_deg),
       Eigen::Vector3d::Constant(1 / options.prior_translation_m);
   if (prior != nullptr) {
-    std::vector<double> squared = ResidualNormsSquared(targets, visible, image, camera, exposure, out.pose, options);
+    std::vector<double> squared;
+    Linearise(targets, visible, image, camera, exposure, out.pose, options, nullptr, nullptr, &squared);
     if (squared.empty()) return out;
     std::nth_element(squared.begin(), squared.begin() + squared.size() / 2, squared.end());
     const double variance = std::max(squared[squared.size() / 2] / 2.37, 1.0);
@@ -318,7 +302,7 @@ ImageOutcome AlignImage(const std::vector<Target>& targets, const FloatImage& im
       damped.diagonal() += lambda * h.diagonal();
       const Vector6d delta = -damped.ldlt().solve(g);
       if (!delta.allFinite()) break;
-      const Rigid3d trial = Perturbed(out.pose, delta);
+      const Rigid3d trial = PerturbCamFromWorld(out.pose, delta);
       const double trial_photometric = Linearise(targets, visible, image, camera, exposure, trial, options, nullptr, nullptr);
       const double trial_cost = total(trial_photometric, trial);
       if (trial_cost < cost) {
@@ -361,7 +345,7 @@ void HoldMeanDeviation(const std::vector<Rigid3d>& priors, bool rotation, bool t
     for (long i = 0; i < n; ++i) {
       Vector6d undo = Vector6d::Zero();
       undo.head<3>() = -window_mean(turns, i);
-      (*cam_from_world)[i] = Perturbed((*cam_from_world)[i], undo);
+      (*cam_from_world)[i] = PerturbCamFromWorld((*cam_from_world)[i], undo);
     }
   }
   if (translation) {

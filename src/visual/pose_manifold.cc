@@ -24,12 +24,16 @@ Eigen::Matrix<double, 7, 6> PlusJacobianAt(const double* x) {
 
 }  // namespace
 
+Rigid3d PerturbCamFromWorld(const Rigid3d& cam_from_world, const Eigen::Matrix<double, 6, 1>& delta) {
+  const Eigen::Quaterniond dq = ExpSO3(delta.head<3>());
+  return Rigid3d((dq * cam_from_world.rotation).normalized(), dq * cam_from_world.translation + delta.tail<3>());
+}
+
 bool CamFromWorldManifold::Plus(const double* x, const double* delta, double* out) const {
-  const Eigen::Quaterniond q(x[3], x[0], x[1], x[2]);
-  const Eigen::Vector3d t(x[4], x[5], x[6]);
-  const Eigen::Quaterniond dq = ExpSO3(Eigen::Vector3d(delta[0], delta[1], delta[2]));
-  const Eigen::Quaterniond q2 = (dq * q).normalized();
-  const Eigen::Vector3d t2 = dq * t + Eigen::Vector3d(delta[3], delta[4], delta[5]);
+  const Rigid3d moved = PerturbCamFromWorld(Rigid3d(Eigen::Quaterniond(x[3], x[0], x[1], x[2]), Eigen::Vector3d(x[4], x[5], x[6])),
+                                            Eigen::Map<const Eigen::Matrix<double, 6, 1>>(delta));
+  const Eigen::Quaterniond& q2 = moved.rotation;
+  const Eigen::Vector3d& t2 = moved.translation;
   out[0] = q2.x(), out[1] = q2.y(), out[2] = q2.z(), out[3] = q2.w();
   out[4] = t2.x(), out[5] = t2.y(), out[6] = t2.z();
   return true;

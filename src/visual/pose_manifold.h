@@ -9,7 +9,12 @@
 
 #include <Eigen/Core>
 
+#include "geometry/rigid3.h"
+
 namespace lvba {
+
+// Plus on a Rigid3d: (Exp(phi) q, Exp(phi) t + rho) for delta = (phi, rho).
+Rigid3d PerturbCamFromWorld(const Rigid3d& cam_from_world, const Eigen::Matrix<double, 6, 1>& delta);
 
 class CamFromWorldManifold : public ceres::Manifold {
  public:
