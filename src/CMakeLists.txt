@@ -81,8 +81,8 @@ add_library(lvba_visual
   visual/plane_support.cc
   visual/pose_manifold.cc
   visual/pose_prior.cc
+  visual/rig_shots.cc
   visual/scene_points.cc
-  visual/tied_pose_cost.cc
   visual/visual_ba.cc
   visual/visual_ba_options.cc
   visual/map_alignment.cc

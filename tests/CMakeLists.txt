@@ -57,7 +57,8 @@ target_include_directories(point_cloud_format_tests SYSTEM PRIVATE ${PCL_INCLUDE
 target_compile_definitions(point_cloud_format_tests PRIVATE ${PCL_DEFINITIONS})
 lvba_add_test(lidar_ba_tests unit lidar_ba_test.cc sweep_deskew_test.cc)
 target_link_libraries(lidar_ba_tests PRIVATE lvba_pipeline)
-lvba_add_test(visual_tests unit direct_solver_test.cc photometric_cost_test.cc photometric_noise_test.cc pose_prior_test.cc)
+lvba_add_test(visual_tests unit direct_solver_test.cc photometric_cost_test.cc photometric_noise_test.cc pose_prior_test.cc
+              rig_shots_test.cc)
 # Ceres' manifold invariant checks (ceres/manifold_test_utils.h) are gmock matchers.
 target_link_libraries(visual_tests PRIVATE GTest::gmock)
 target_link_libraries(visual_tests PRIVATE lvba_visual lvba_pipeline lvba_test_pipeline_support)

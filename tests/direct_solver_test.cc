@@ -19,7 +19,6 @@
 #include "visual/photometric_cost.h"
 #include "visual/pose_manifold.h"
 #include "visual/pose_prior.h"
-#include "visual/tied_pose_cost.h"
 #include "support/jacobian_check.h"
 
 namespace lvba {
@@ -156,10 +155,11 @@ TEST(DirectSolver, PhotometricBundleAdjustmentReachesCeresOptimum) {
 namespace lvba {
 namespace {
 
-// A rig shot: the follower's pose is F * the leader's. Both solvers carry it (the direct one as a
-// tied block through the adjoint, Ceres through TiedPoseCost's ambient chain rule); priors on
-// both that F cannot satisfy at once meet at the same compromise, and the follower stays F * leader.
-TEST(DirectSolver, TiedPosesFollowTheirLeaderAndMatchCeres) {
+// A rig shot: the follower's pose is E * F * the leader's (MakeRigTieCost), F the calibrated
+// relative pose, E the follower camera's rig correction. Priors on both that F cannot satisfy at
+// once: with E held both solvers meet at the same compromise and the follower stays at F * leader
+// to the tie's sigma; with E free it takes up the disagreement and both priors are met.
+TEST(DirectSolver, RigTieHoldsTheFollowerAndItsCorrectionTakesUpTheRest) {
   const Rigid3d f(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, 0.1).normalized())),
                   Eigen::Vector3d(0.5, -0.1, 0.05));
   const Rigid3d leader_prior(Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(1, 2, 3));
@@ -169,96 +169,87 @@ TEST(DirectSolver, TiedPosesFollowTheirLeaderAndMatchCeres) {
   const Rigid3d follower_prior = disagreement * f * leader_prior;
   const Rigid3d start(Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY())) * leader_prior.rotation,
                       leader_prior.translation + Eigen::Vector3d(0.3, -0.2, 0.1));
-
-  std::array<double, 7> leader_d, follower_d, correction_d, leader_c, correction_c;
-  PoseToBlock(start, leader_d.data());
-  PoseToBlock(Rigid3d(), follower_d.data());  // any start: the tie sets it
-  PoseToBlock(Rigid3d(), correction_d.data());
-  leader_c = leader_d, correction_c = correction_d;
-  DirectProblem direct;
-  direct.AddParameterBlock(leader_d.data(), true);
-  direct.AddParameterBlock(follower_d.data(), true);
-  direct.AddParameterBlock(correction_d.data(), true);
-  direct.SetParameterBlockConstant(correction_d.data());
-  direct.TiePoseBlock(follower_d.data(), leader_d.data(), f.rotation, f.translation);
-  direct.AddResidualBlock(MakeCorrectedPosePriorCost(leader_prior, 0.01, 0.01), nullptr, {leader_d.data(), correction_d.data()});
-  direct.AddResidualBlock(MakeCorrectedPosePriorCost(follower_prior, 0.01, 0.01), nullptr, {follower_d.data(), correction_d.data()});
-  DirectSolverOptions options;
-  options.function_tolerance = 1e-14;
-  direct.Solve(options);
-
-  CamFromWorldManifold manifold;
-  ceres::Problem::Options po;
-  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem ceres_problem(po);
-  ceres_problem.AddParameterBlock(leader_c.data(), 7, &manifold);
-  ceres_problem.AddParameterBlock(correction_c.data(), 7, &manifold);
-  ceres_problem.SetParameterBlockConstant(correction_c.data());
-  ceres_problem.AddResidualBlock(MakeCorrectedPosePriorCost(leader_prior, 0.01, 0.01), nullptr, leader_c.data(), correction_c.data());
-  ceres_problem.AddResidualBlock(new TiedPoseCost(MakeCorrectedPosePriorCost(follower_prior, 0.01, 0.01), {0, 1}, {f, std::nullopt}),
-                                 nullptr, leader_c.data(), correction_c.data());
-  ceres::Solver::Options so;
-  so.function_tolerance = 1e-14;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-14;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &ceres_problem, &summary);
-
-  const Rigid3d leader = BlockToPose(leader_d.data());
-  EXPECT_LT(TranslationDifference(leader, BlockToPose(leader_c.data())), 1e-6);
-  EXPECT_LT(RotationDifferenceDeg(leader.rotation, BlockToPose(leader_c.data()).rotation), 1e-5);
-  EXPECT_LT(TranslationDifference(BlockToPose(follower_d.data()), f * leader), 1e-12);
-  EXPECT_LT(RotationDifferenceDeg(BlockToPose(follower_d.data()).rotation, (f * leader).rotation), 1e-9);
-  // A compromise: neither prior is met.
-  EXPECT_GT(TranslationDifference(leader, leader_prior), 0.001);
-  EXPECT_GT(TranslationDifference(f * leader, follower_prior), 0.001);
+  const double tie_rad = 1e-6, tie_m = 1e-5;
+  struct Solved {
+    Rigid3d leader, follower, e;
+  };
+  auto solve = [&](bool direct_solver, bool free_e) {
+    std::array<double, 7> leader, follower, correction, e;
+    PoseToBlock(start, leader.data());
+    PoseToBlock(f * start, follower.data());
+    PoseToBlock(Rigid3d(), correction.data());
+    PoseToBlock(Rigid3d(), e.data());
+    std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>> costs = {
+        {MakeCorrectedPosePriorCost(leader_prior, 0.01, 0.01), {leader.data(), correction.data()}},
+        {MakeCorrectedPosePriorCost(follower_prior, 0.01, 0.01), {follower.data(), correction.data()}},
+        {MakeRigTieCost(f, tie_rad, tie_m), {follower.data(), leader.data(), e.data()}},
+        {MakeCorrectionPriorCost(1.0, 1.0), {e.data()}}};
+    if (direct_solver) {
+      DirectProblem problem;
+      for (double* b : {leader.data(), follower.data(), correction.data(), e.data()}) problem.AddParameterBlock(b, true);
+      problem.SetParameterBlockConstant(correction.data());
+      if (!free_e) problem.SetParameterBlockConstant(e.data());
+      for (auto& [cost, blocks] : costs) problem.AddResidualBlock(cost, nullptr, blocks);
+      DirectSolverOptions options;
+      options.function_tolerance = 1e-15;
+      options.max_iterations = 100;
+      problem.Solve(options);
+    } else {
+      CamFromWorldManifold manifold;
+      ceres::Problem::Options po;
+      po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      ceres::Problem problem(po);
+      for (double* b : {leader.data(), follower.data(), correction.data(), e.data()}) {
+        problem.AddParameterBlock(b, 7, &manifold);
+      }
+      problem.SetParameterBlockConstant(correction.data());
+      if (!free_e) problem.SetParameterBlockConstant(e.data());
+      for (auto& [cost, blocks] : costs) problem.AddResidualBlock(cost, nullptr, blocks);
+      ceres::Solver::Options so;
+      so.function_tolerance = so.gradient_tolerance = so.parameter_tolerance = 1e-15;
+      so.max_num_iterations = 100;
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &problem, &summary);
+    }
+    return Solved{BlockToPose(leader.data()), BlockToPose(follower.data()), BlockToPose(e.data())};
+  };
+  const Solved direct = solve(true, false), ceres_solved = solve(false, false);
+  EXPECT_LT(TranslationDifference(direct.leader, ceres_solved.leader), 1e-6);
+  EXPECT_LT(RotationDifferenceDeg(direct.leader.rotation, ceres_solved.leader.rotation), 1e-5);
+  // Rigid to far below a millimetre and a thousandth of a degree...
+  EXPECT_LT(TranslationDifference(direct.follower, f * direct.leader), 1e-4);
+  EXPECT_LT(RotationDifferenceDeg(direct.follower.rotation, (f * direct.leader).rotation), 1e-3);
+  // ... so a compromise: neither prior is met.
+  EXPECT_GT(TranslationDifference(direct.leader, leader_prior), 0.001);
+  EXPECT_GT(TranslationDifference(direct.follower, follower_prior), 0.001);
+  // E free: it becomes the disagreement, and each image sits on its prior.
+  const Solved calibrated = solve(true, true);
+  EXPECT_LT(TranslationDifference(calibrated.leader, leader_prior), 1e-4);
+  EXPECT_LT(TranslationDifference(calibrated.follower, follower_prior), 1e-4);
+  EXPECT_LT(TranslationDifference(calibrated.follower, calibrated.e * f * calibrated.leader), 1e-4);
+  EXPECT_LT(RotationDifferenceDeg(calibrated.e.rotation, disagreement.rotation), 0.01);
 }
 
-TEST(TiedPoseCost, JacobianIsTheFollowersThroughTheTie) {
+// A leader's left perturbation reaches a follower F * leader as LeftPerturbationAdjoint(F) times
+// it: to first order in the step, and exactly so for a pure translation step.
+TEST(PoseManifold, LeftPerturbationAdjointCarriesTheLeadersStepToItsFollower) {
   const Rigid3d f(Eigen::Quaterniond(Eigen::AngleAxisd(-0.7, Eigen::Vector3d(1, 0.3, -0.2).normalized())),
                   Eigen::Vector3d(-0.2, 0.4, 1.1));
-  const Rigid3d prior(Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY())), Eigen::Vector3d(0.3, 0.1, -2));
-  const TiedPoseCost cost(MakeCorrectedPosePriorCost(prior, 0.01, 0.02), {0, 1}, {f, std::nullopt});
-  std::array<double, 7> x, d;
-  PoseToBlock(Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX())), Eigen::Vector3d(1, -1, 0.5)), x.data());
-  PoseToBlock(Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ())), Eigen::Vector3d::Zero()), d.data());
-  Eigen::Matrix<double, 6, 7, Eigen::RowMajor> ambient;
-  Eigen::VectorXd r(6);
-  double* jacobians[2] = {ambient.data(), nullptr};
-  const double* parameters[2] = {x.data(), d.data()};
-  ASSERT_TRUE(cost.Evaluate(parameters, r.data(), jacobians));
-  // The values: those of the follower's own cost.
-  std::array<double, 7> follower;
-  PoseToBlock(f * BlockToPose(x.data()), follower.data());
-  std::unique_ptr<ceres::CostFunction> plain(MakeCorrectedPosePriorCost(prior, 0.01, 0.02));
-  Eigen::VectorXd expected(6);
-  const double* follower_parameters[2] = {follower.data(), d.data()};
-  ASSERT_TRUE(plain->Evaluate(follower_parameters, expected.data(), nullptr));
-  EXPECT_LT((r - expected).norm(), 1e-12);
-  Eigen::Matrix<double, 7, 6, Eigen::RowMajor> plus;
-  CamFromWorldManifold().PlusJacobian(x.data(), plus.data());
-  EXPECT_TRUE(testing::JacobianMatchesNumeric(ambient * plus, [&](const Eigen::VectorXd& delta) {
-    std::array<double, 7> moved;
-    CamFromWorldManifold().Plus(x.data(), delta.data(), moved.data());
-    const double* p[2] = {moved.data(), d.data()};
-    Eigen::VectorXd out(6);
-    cost.Evaluate(p, out.data(), nullptr);
-    return out;
-  }));
-  // Two inner blocks from one outer block (a patch between two cameras of one shot): their
-  // Jacobians add up.
-  const TiedPoseCost shared(MakeCorrectedPosePriorCost(prior, 0.01, 0.02), {0, 0}, {f, std::nullopt});
-  const double* one[1] = {x.data()};
-  double* one_jacobian[1] = {ambient.data()};
-  ASSERT_TRUE(shared.Evaluate(one, r.data(), one_jacobian));
-  EXPECT_TRUE(testing::JacobianMatchesNumeric(ambient * plus, [&](const Eigen::VectorXd& delta) {
-    std::array<double, 7> moved;
-    CamFromWorldManifold().Plus(x.data(), delta.data(), moved.data());
-    const double* p[1] = {moved.data()};
-    Eigen::VectorXd out(6);
-    shared.Evaluate(p, out.data(), nullptr);
-    return out;
-  }));
+  const Rigid3d leader(Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX())), Eigen::Vector3d(1, -1, 0.5));
+  const Eigen::Matrix<double, 6, 6> adjoint = LeftPerturbationAdjoint(f);
+  Eigen::Matrix<double, 6, 1> delta;
+  delta << 0.3, -0.2, 0.5, 0.7, -0.4, 0.2;
+  for (double scale : {1e-3, 1e-4}) {
+    const Rigid3d through_leader = f * PerturbCamFromWorld(leader, scale * delta);
+    const Rigid3d mapped = PerturbCamFromWorld(f * leader, adjoint * (scale * delta));
+    // Second order: the error shrinks a hundredfold per tenfold smaller step.
+    EXPECT_LT((through_leader.translation - mapped.translation).norm(), 10 * scale * scale);
+    EXPECT_LT(through_leader.rotation.angularDistance(mapped.rotation), 10 * scale * scale);
+  }
+  Eigen::Matrix<double, 6, 1> shift = Eigen::Matrix<double, 6, 1>::Zero();
+  shift.tail<3>() << 0.1, 0.2, -0.3;
+  const Rigid3d shifted = f * PerturbCamFromWorld(leader, shift);
+  EXPECT_LT((shifted.translation - PerturbCamFromWorld(f * leader, adjoint * shift).translation).norm(), 1e-12);
 }
 
 }  // namespace

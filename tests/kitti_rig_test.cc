@@ -1,8 +1,9 @@
 // `lvba run --cameras 2,3` on the real KITTI drive (shots 0-7: 16 images): a rig of KITTI's colour
 // pair with one COLMAP camera each, unique names under one image root, each camera's
-// colorize-and-render PSNR raised over the LiDAR BA's with the images free (the default) and the
-// stereo baseline within centimetres of its calibration; with visual.rig_rigid it is held
-// exactly. bench/rig.sh runs all 51 shots against the one-camera run.
+// colorize-and-render PSNR raised over the LiDAR BA's with the rig rigid (the default: one pose
+// per shot, camera 3's rig correction) and the stereo baseline the same in every shot; with the
+// images free it stays within centimetres of its calibration. bench/rig.sh runs all 51 shots
+// against the one-camera run.
 
 #include <gtest/gtest.h>
 
@@ -51,8 +52,12 @@ TEST(KittiRig, StereoPairGivesOneModelWithTwoCamerasAndEachCameraGains) {
     EXPECT_EQ(image.camera_id, image.name.rfind("image_02/", 0) == 0 ? 1u : 2u) << image.name;
     EXPECT_TRUE(fs::exists(out + "/images/" + image.name)) << "the image root holds every name";
   }
-  // Free images: each pair within centimetres of the calibrated 0.533 m (measured 0.522-0.537).
-  for (double b : Baselines(model)) EXPECT_NEAR(b, 0.533, 0.03);
+  // Rigid (the default): one pose per shot, the same baseline in every shot, the calibrated one
+  // up to camera 3's rig correction (a rotation: the centres keep their distance).
+  const std::vector<double> held = Baselines(model);
+  const auto [shortest, longest] = std::minmax_element(held.begin(), held.end());
+  EXPECT_NEAR(*shortest, 0.533, 0.005);
+  EXPECT_LT(*longest - *shortest, 0.0005);
   // COLMAP reads it: two cameras, every image registered.
   ASSERT_TRUE(testing::ColmapAvailable());
   const auto analyzer = testing::RunCommand("colmap model_analyzer --path " + out + "/sparse/0");
@@ -76,17 +81,20 @@ TEST(KittiRig, StereoPairGivesOneModelWithTwoCamerasAndEachCameraGains) {
         << m.dump();
   }
   EXPECT_EQ(m["final"]["cameras"][1]["name"], "image_03");
+  // Camera 3's rig correction is reported, a fraction of a degree (measured 0.045 deg).
+  std::ifstream report(out + "/report.json");
+  const nlohmann::json corrections = nlohmann::json::parse(report)["rig_corrections"];
+  ASSERT_EQ(corrections.size(), 1u);
+  EXPECT_EQ(corrections[0]["camera"], "image_03");
+  EXPECT_LT(corrections[0]["rotation_deg"].get<double>(), 0.3);
 
-  // Rigid: one pose per shot, the calibrated baseline in every shot.
-  std::ofstream(dir / "rigid.yaml") << "visual:\n  rig_rigid: true\n";
-  const auto rigid = testing::RunCommand(std::string(LVBA_BINARY) + " run --dataset " + testing::KittiRawDrive() +
-                                         " --cameras 2,3 --frames 0:8 --no-keyframes --no-eval --no-trainer-outputs --quiet" +
-                                         " --config " + dir / "rigid.yaml --out " + dir / "rigid");
-  ASSERT_EQ(rigid.exit_code, 0) << rigid.output;
-  const std::vector<double> held = Baselines(ReadModel(dir / "rigid/sparse/0"));
-  const auto [shortest, longest] = std::minmax_element(held.begin(), held.end());
-  EXPECT_NEAR(*shortest, 0.533, 0.005);
-  EXPECT_LT(*longest - *shortest, 0.0005);
+  // Free images: each pair within centimetres of the calibrated 0.533 m (measured 0.522-0.537).
+  std::ofstream(dir / "free.yaml") << "visual:\n  rig_rigid: false\n";
+  const auto free = testing::RunCommand(std::string(LVBA_BINARY) + " run --dataset " + testing::KittiRawDrive() +
+                                        " --cameras 2,3 --frames 0:8 --no-keyframes --no-eval --no-trainer-outputs --quiet" +
+                                        " --config " + dir / "free.yaml --out " + dir / "free");
+  ASSERT_EQ(free.exit_code, 0) << free.output;
+  for (double b : Baselines(ReadModel(dir / "free/sparse/0"))) EXPECT_NEAR(b, 0.533, 0.03);
 }
 
 }  // namespace

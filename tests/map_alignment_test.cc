@@ -35,7 +35,7 @@ TEST(MapAlignment, BringsPerturbedCamerasToTheTruth) {
   options.prior_rotation_deg = 2.5;
   std::vector<Rigid3d> aligned = start;
   const MapAlignmentResult r =
-      RunMapAlignment(d, street.lidar.world_from_lidar, Rigid3d(), exposures, 0.0, options, &aligned);
+      RunMapAlignment(d, street.lidar.world_from_lidar, Rigid3d(), exposures, 0.0, false, options, &aligned);
   EXPECT_TRUE(r.kept_at_input.empty());
   EXPECT_LT(r.cost_after, r.cost_before);
 
@@ -50,8 +50,8 @@ TEST(MapAlignment, BringsPerturbedCamerasToTheTruth) {
   // Measured (seed 4): 2.2 cm / 0.25 deg -> 0.37 cm / 0.024 deg median.
   EXPECT_LT(Median(t_after), 0.3 * Median(t_before));
   EXPECT_LT(Median(r_after), 0.3 * Median(r_before));
-  EXPECT_LT(Median(t_after), 0.005);
-  EXPECT_LT(Median(r_after), 0.05);
+  EXPECT_LT(Median(t_after), 0.005) << Median(t_after);
+  EXPECT_LT(Median(r_after), 0.05) << Median(r_after);
 
   auto psnr = [&](const std::vector<Rigid3d>& poses) {
     EvaluationInput in = InputFromDataset(d);
@@ -61,7 +61,7 @@ TEST(MapAlignment, BringsPerturbedCamerasToTheTruth) {
   };
   // Measured: 28.39 -> 31.29 dB, the true poses' 31.29.
   EXPECT_GT(psnr(aligned), psnr(start) + 1.0);
-  EXPECT_GT(psnr(aligned), psnr(d.ground_truth->world_from_cam) - 0.05);
+  EXPECT_GT(psnr(aligned), psnr(d.ground_truth->world_from_cam) - 0.05) << psnr(aligned);
 }
 
 TEST(MapAlignment, OptionsCheck) {
@@ -71,6 +71,9 @@ TEST(MapAlignment, OptionsCheck) {
   EXPECT_NE(o.Check(), "");
   o = MapAlignmentOptions();
   o.huber = 0;
+  EXPECT_NE(o.Check(), "");
+  o = MapAlignmentOptions();
+  o.min_samples = 0;
   EXPECT_NE(o.Check(), "");
 }
 

@@ -66,5 +66,30 @@ TEST(CommonOffsetPrior, ResidualIsTheMeanCentreDeviationFromTheCorrectedPriors) 
   EXPECT_GT(residual(absorbing).x(), (3 * saturation * std::tanh(0.5) - saturation) / (4 * sigma) - 1e-9);
 }
 
+// The rig tie is zero exactly where follower = E * F * leader, and its residual is the follower's
+// rotation and centre offset from there over the sigmas.
+TEST(RigTie, ZeroOnTheCorrectedRelativePoseAndWhitenedOffIt) {
+  const Rigid3d f(Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d(0.1, 1, 0).normalized())), Eigen::Vector3d(-0.5, 0, 0.1));
+  const Rigid3d e(Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX())), Eigen::Vector3d(0.002, 0, 0));
+  const Rigid3d leader(Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(3, -1, 2));
+  const double sigma_rad = 1e-3, sigma_m = 1e-3;
+  std::unique_ptr<ceres::CostFunction> cost(MakeRigTieCost(f, sigma_rad, sigma_m));
+  auto residual = [&](const Rigid3d& follower) {
+    std::array<double, 7> x, l, c;
+    PoseToBlock(follower, x.data()), PoseToBlock(leader, l.data()), PoseToBlock(e, c.data());
+    const double* parameters[3] = {x.data(), l.data(), c.data()};
+    Eigen::Matrix<double, 6, 1> r;
+    EXPECT_TRUE(cost->Evaluate(parameters, r.data(), nullptr));
+    return r;
+  };
+  const Rigid3d tied = e * f * leader;
+  EXPECT_LT(residual(tied).norm(), 1e-9);
+  EXPECT_GT(residual(f * leader).norm(), 1.0);  // E left out: 0.01 rad and 2 mm off
+  const Rigid3d moved = MovedCentre(tied, Eigen::Vector3d(0.003, 0, 0));
+  const Eigen::Matrix<double, 6, 1> r = residual(moved);
+  EXPECT_LT(r.head<3>().norm(), 1e-9);
+  EXPECT_NEAR(r.tail<3>().norm(), 3.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace lvba

@@ -223,6 +223,8 @@ TEST(RunConfig, BadValuesNameFileLineAndExpectation) {
   }
   std::ofstream(dir / "range.yaml") << "visual:\n  patch_size: 4\n";
   EXPECT_THROW(ApplyConfigFile(dir / "range.yaml", &o), OptionError);
+  std::ofstream(dir / "tie.yaml") << "visual:\n  rig_tie_m: 0\n";
+  EXPECT_THROW(ApplyConfigFile(dir / "tie.yaml", &o), OptionError);
   std::ofstream(dir / "syntax.yaml") << "visual: [\n";
   EXPECT_THROW(ApplyConfigFile(dir / "syntax.yaml", &o), FormatError);
   EXPECT_EQ(NearestConfigKey("visual.windw"), "visual.window");

@@ -1,7 +1,9 @@
 // The visual BA on a simulated stereo rig (two cameras 0.5 m apart firing together): with the rig
-// rigid each shot has one pose that both cameras' patches move, and the calibrated
-// baseline is kept exactly; with it free (the default) every image is refined on its own. Both against the
-// simulator's ground truth and against the one-camera street of the same seed.
+// rigid (the default) each shot has one pose that both cameras' patches move, the right camera
+// follows at the calibrated relative pose times its rig correction E (one per camera, rotation
+// only by default), so the baseline is the same in every shot; with it free every image is
+// refined on its own. Against the simulator's ground truth and the one-camera street of the same
+// seed, and with a wrong relative calibration that only E can take up.
 
 #include <gtest/gtest.h>
 
@@ -76,13 +78,17 @@ TEST_F(VisualRig, RigidStereoKeepsTheBaselineAndIsAsAccurateAsOneCamera) {
   VisualBAOptions o;
   o.rig_rigid = true;
   const VisualStageResult rigid = SolveWithinBounds(o);
-  // The baseline is the calibrated one in every shot.
+  // The baseline is the calibrated one (the simulated rig is exact), and the same in every shot.
   const Rigid3d calibrated = CalibratedLeftFromRight();
+  Rigid3d first;
   for (size_t i = 1; i < stereo_->camera_frames.size(); i += 2) {
     ASSERT_EQ(stereo_->camera_frames[i].shot, stereo_->camera_frames[i - 1].shot);
     const Rigid3d left_from_right = rigid.world_from_cam[i - 1].Inverse() * rigid.world_from_cam[i];
-    EXPECT_LT(TranslationDifference(left_from_right, calibrated), 1e-6) << i;
-    EXPECT_LT(RotationDifferenceDeg(left_from_right.rotation, calibrated.rotation), 1e-5) << i;
+    EXPECT_LT(TranslationDifference(left_from_right, calibrated), 5e-4) << i;
+    EXPECT_LT(RotationDifferenceDeg(left_from_right.rotation, calibrated.rotation), 0.02) << i;
+    if (i == 1) first = left_from_right;
+    EXPECT_LT(TranslationDifference(left_from_right, first), 2e-4) << i;
+    EXPECT_LT(RotationDifferenceDeg(left_from_right.rotation, first.rotation), 2e-3) << i;
   }
   // Exposures per image (each camera has its own walk).
   for (size_t i = 0; i < stereo_->camera_frames.size(); ++i) {
@@ -97,6 +103,40 @@ TEST_F(VisualRig, RigidStereoKeepsTheBaselineAndIsAsAccurateAsOneCamera) {
   const Errors left = MedianErrors(rigid, *stereo_, 0);
   EXPECT_LE(left.translation_m, single.translation_m + 0.001) << single.translation_m;
   EXPECT_LE(left.rotation_deg, single.rotation_deg + 0.01) << single.rotation_deg;
+}
+
+// The right camera's calibration relative to the left one off by 0.3 deg (images rendered with
+// the true one): a rigid rig cannot take it up by moving its shots, only by the camera's rig
+// correction E. With E the right camera's error is found and both cameras stay accurate; with E
+// held at identity the shots drift (on KITTI's colour pair a 0.05 deg relative error turned every
+// shot by 1 deg).
+TEST_F(VisualRig, RigCorrectionTakesUpAWrongRelativeCalibration) {
+  Dataset wrong = *stereo_;
+  const Rigid3d error(Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * M_PI / 180, Eigen::Vector3d(0.3, 1, 0.2).normalized())),
+                      Eigen::Vector3d::Zero());
+  RigCamera& right = wrong.rig.cameras[1];
+  const Rigid3d true_lidar_from_cam = right.lidar_from_cam;
+  right.lidar_from_cam = right.lidar_from_cam * error.Inverse();  // so the prior is error * truth
+  for (CameraFrame& f : wrong.camera_frames) {
+    if (f.camera == 1) f.world_from_cam = f.world_from_cam * true_lidar_from_cam.Inverse() * right.lidar_from_cam;
+  }
+  LidarStageOptions lo;
+  lo.skip_ba = true;
+  const LidarStageResult lidar = RunLidarStage(wrong, lo);
+  VisualBAOptions o;
+  o.rig_rigid = true;
+  const VisualStageResult calibrated = RunVisualStage(wrong, lidar, o);
+  ASSERT_EQ(calibrated.ba.rig_corrections.size(), 1u);
+  const Rigid3d e = calibrated.ba.rig_corrections.begin()->second;
+  // E = cam_from_cam' takes the calibrated frame to the true one: the error's inverse.
+  EXPECT_LT(RotationDifferenceDeg(e.rotation, error.rotation.inverse()), 0.05);
+  const Errors left = MedianErrors(calibrated, wrong, 0), all = MedianErrors(calibrated, wrong);
+  EXPECT_LT(all.translation_m, 0.01);
+  EXPECT_LT(all.rotation_deg, 0.05);
+  o.rig_prior_deg = 1e-6;
+  const VisualStageResult held = RunVisualStage(wrong, lidar, o);
+  const Errors held_left = MedianErrors(held, wrong, 0);
+  EXPECT_GT(held_left.rotation_deg, left.rotation_deg + 0.02) << left.rotation_deg << " " << held_left.rotation_deg;
 }
 
 TEST_F(VisualRig, FreeImagesAreEachRefined) {

@@ -5,12 +5,14 @@
 #include "pipeline/visual_stage.h"
 #include "util/error.h"
 #include "util/progress.h"
+#include "visual/rig_shots.h"
 
 namespace lvba {
 
 MapAlignmentResult RunMapAlignment(const Dataset& dataset, const std::vector<Rigid3d>& world_from_lidar,
                                    const Rigid3d& correction, const std::vector<double>& exposures, double min_range,
-                                   const MapAlignmentOptions& options, std::vector<Rigid3d>* world_from_cam) {
+                                   bool rigid_shots, const MapAlignmentOptions& options,
+                                   std::vector<Rigid3d>* world_from_cam) {
   const std::string problem = options.Check();
   if (!problem.empty()) throw OptionError(problem);
   const size_t n = dataset.camera_frames.size(), m = dataset.lidar_frames.size();
@@ -43,6 +45,11 @@ MapAlignmentResult RunMapAlignment(const Dataset& dataset, const std::vector<Rig
   // cam_from_world of world_from_lidar * lidar_from_cam * D^-1 is D * (the LiDAR's prior).
   for (const Rigid3d& prior : LidarCameraPriors(dataset, world_from_lidar)) {
     input.prior_cam_from_world.push_back(correction * prior);
+  }
+  if (rigid_shots) {
+    std::vector<uint32_t> shots, cameras;
+    for (const CameraFrame& f : dataset.camera_frames) shots.push_back(f.shot), cameras.push_back(f.camera);
+    input.groups = RigShotGroups(shots, cameras);
   }
   std::vector<Rigid3d> cam_from_world;
   for (const Rigid3d& pose : *world_from_cam) cam_from_world.push_back(pose.Inverse());

@@ -102,16 +102,29 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
                   result.extrinsic_correction.translation.norm(), result.extrinsic_correction_chi2,
                   result.extrinsic_correction_held ? ": not significant, held at identity" : "");
     log.Info(line);
-    // Each image is aligned alone, which would pull a rigid rig's cameras apart: a rigid rig keeps
-    // the patch BA's poses (docs/method.md, "Map alignment").
-    // Nor does it run when the patch BA found nothing to optimise: a scene without two views of
+    // What takes D out of each camera's images (world_from_cam * it): D in the camera's own frame,
+    // for a rigid rig's other cameras D carried from the first camera's frame past E.
+    std::vector<Rigid3d> without_d(d.rig.cameras.size(), result.extrinsic_correction);
+    for (size_t k = 1; k < d.rig.cameras.size(); ++k) {
+      const RigCamera& c = d.rig.cameras[k];
+      auto e = visual->ba.rig_corrections.find(c.camera.camera_id);
+      if (e == visual->ba.rig_corrections.end()) continue;
+      // This camera's own correction: E after D carried from the first camera's frame.
+      const Rigid3d cam_from_first = c.lidar_from_cam.Inverse() * d.rig.cameras[0].lidar_from_cam;
+      const Rigid3d own = e->second * cam_from_first * result.extrinsic_correction * cam_from_first.Inverse();
+      result.rig_corrections.push_back({c.name, e->second, c.lidar_from_cam * own.Inverse()});
+      without_d[k] = own * e->second.Inverse();
+      const Eigen::Vector3d centre = -(e->second.rotation.inverse() * e->second.translation);
+      std::snprintf(line, sizeof(line), "visual ba: rig correction of %s: %.3f deg, centre moved (%.4f, %.4f, %.4f) m",
+                    c.name.c_str(), RotationDifferenceDeg(e->second.rotation, Eigen::Quaterniond::Identity()),
+                    centre.x(), centre.y(), centre.z());
+      log.Info(line);
+    }
+    // It does not run when the patch BA found nothing to optimise: a scene without two views of
     // one textured plane gives it nothing to align either, and the input poses stay.
     const bool rigid_rig = d.rig.cameras.size() > 1 && options.visual.rig_rigid;
-    const bool align = options.alignment.enabled && !rigid_rig && visual->ba.nothing_to_optimise.empty();
-    if (options.alignment.enabled && !align) {
-      log.Info(rigid_rig ? "map alignment: skipped, visual.rig_rigid keeps the rig rigid"
-                         : "map alignment: skipped, the visual BA kept the input poses");
-    }
+    const bool align = options.alignment.enabled && visual->ba.nothing_to_optimise.empty();
+    if (options.alignment.enabled && !align) log.Info("map alignment: skipped, the visual BA kept the input poses");
     if (align && options.evaluate) {
       StageClock clock("evaluate before map alignment", &result.timings, &log);
       result.before_map_alignment = EvaluatePoses(d, result.world_from_lidar, result.world_from_cam, result.exposures,
@@ -120,7 +133,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
     if (align) {
       StageClock clock("map alignment", &result.timings, &log);
       result.alignment = RunMapAlignment(d, result.world_from_lidar, result.extrinsic_correction, result.exposures,
-                                         options.lidar.min_range, options.alignment, &result.world_from_cam);
+                                         options.lidar.min_range, rigid_rig, options.alignment, &result.world_from_cam);
       const MapAlignmentResult& a = *result.alignment;
       std::snprintf(line, sizeof(line),
                     "map alignment: %zu map voxels, %d LM iterations, mean cost %.1f -> %.1f, %zu images kept at input",
@@ -133,7 +146,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
                                    with_panels("final"), "final", &log);
       if (options.visual.estimate_extrinsic_correction && !result.extrinsic_correction_held) {
         std::vector<Rigid3d> without = result.world_from_cam;
-        for (Rigid3d& pose : without) pose = pose * result.extrinsic_correction;
+        for (size_t i = 0; i < without.size(); ++i) without[i] = without[i] * without_d[d.camera_frames[i].camera];
         result.final_without_correction = EvaluatePoses(d, result.world_from_lidar, without, result.exposures,
                                                         options.evaluation, "final without D", &log);
       }

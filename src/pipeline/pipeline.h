@@ -45,6 +45,13 @@ struct RunResult {
   bool extrinsic_correction_held = false;  // below visual.extrinsic_min_chi2: D taken back out
   Rigid3d extrinsic_correction_estimated;  // D as solved, before any hold
   std::optional<EvaluationResult> final_without_correction;
+  // A rigid rig's other cameras (visual.rig_rigid): each one's rig correction E relative to the
+  // first camera through their calibration (visual_ba.h) and the lidar_from_cam it refines to.
+  struct RigCorrection {
+    std::string camera;
+    Rigid3d correction, refined_lidar_from_cam;
+  };
+  std::vector<RigCorrection> rig_corrections;
   std::vector<StageTiming> timings;
   double peak_rss_mib = 0;
   std::vector<std::string> warnings;

@@ -87,6 +87,15 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
     j["extrinsic_correction"]["chi2"] = r.extrinsic_correction_chi2;
     j["extrinsic_correction"]["held"] = r.extrinsic_correction_held;
   }
+  for (const RunResult::RigCorrection& c : r.rig_corrections) {
+    const Eigen::Matrix4d rows = c.refined_lidar_from_cam.ToMatrix4d().transpose();
+    const Eigen::Vector3d centre = -(c.correction.rotation.inverse() * c.correction.translation);
+    j["rig_corrections"].push_back(
+        {{"camera", c.camera},
+         {"rotation_deg", RotationDifferenceDeg(c.correction.rotation, Eigen::Quaterniond::Identity())},
+         {"centre_moved_m", {centre.x(), centre.y(), centre.z()}},
+         {"refined_lidar_from_cam_row_major", std::vector<double>(rows.data(), rows.data() + 16)}});
+  }
   if (r.final_without_correction) {
     j["extrinsic_correction"]["final_without_correction"] = Evaluation(r.final_without_correction)["summary"];
   }

@@ -73,13 +73,7 @@ struct Parameter {
   double* values = nullptr;
   bool pose = false;
   bool constant = false;
-  int offset = -1;  // in the tangent vector; -1 when constant or tied
-  // A tied pose: values = tie_rotation/tie_translation * leader's, and its tangent is
-  // tie_adjoint times the leader's (pose_manifold.h's left perturbation).
-  int leader = -1;
-  Eigen::Quaterniond tie_rotation = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d tie_translation = Eigen::Vector3d::Zero();
-  Eigen::Matrix<double, 6, 6> tie_adjoint = Eigen::Matrix<double, 6, 6>::Identity();
+  int offset = -1;  // in the tangent vector; -1 when constant
   int ambient() const { return pose ? 7 : 1; }
   int tangent() const { return pose ? 6 : 1; }
 };
@@ -169,17 +163,9 @@ struct DirectProblem::Impl {
   }
 
   // Adds w * block(a, b) of a block's tangent Hessian (rows of parameter a, columns of b) to the
-  // lower triangle of the global matrix; a tied parameter's rows and columns go to its leader's
-  // through the adjoint (every (a, b) is also added as (b, a), so the lower triangle is complete).
+  // lower triangle of the global matrix (every (a, b) is also added as (b, a), so the lower
+  // triangle is complete).
   void AddBlock(int a, int b, const Eigen::Ref<const Eigen::MatrixXd>& block) {
-    if (parameters[a].leader >= 0 || parameters[b].leader >= 0) {
-      const Parameter& pa = parameters[a];
-      const Parameter& pb = parameters[b];
-      const Eigen::MatrixXd left = pa.leader >= 0 ? Eigen::MatrixXd(pa.tie_adjoint.transpose() * block) : Eigen::MatrixXd(block);
-      const Eigen::MatrixXd mapped = pb.leader >= 0 ? Eigen::MatrixXd(left * pb.tie_adjoint) : left;
-      AddBlock(pa.leader >= 0 ? pa.leader : a, pb.leader >= 0 ? pb.leader : b, mapped);
-      return;
-    }
     const Parameter& pa = parameters[a];
     const Parameter& pb = parameters[b];
     if (pa.offset < 0 || pb.offset < 0) return;
@@ -193,20 +179,7 @@ struct DirectProblem::Impl {
 
   void AddGradient(int a, const Eigen::Ref<const Eigen::VectorXd>& g) {
     const Parameter& p = parameters[a];
-    if (p.leader >= 0) return AddGradient(p.leader, p.tie_adjoint.transpose() * g);
     if (p.offset >= 0) gradient.segment(p.offset, p.tangent()) += g;
-  }
-
-  // Tied poses from their leaders' values.
-  void UpdateTied() {
-    for (Parameter& p : parameters) {
-      if (p.leader < 0) continue;
-      const double* l = parameters[p.leader].values;
-      const Eigen::Quaterniond q = (p.tie_rotation * Eigen::Quaterniond(l[3], l[0], l[1], l[2])).normalized();
-      const Eigen::Vector3d t = p.tie_rotation * Eigen::Vector3d(l[4], l[5], l[6]) + p.tie_translation;
-      p.values[0] = q.x(), p.values[1] = q.y(), p.values[2] = q.z(), p.values[3] = q.w();
-      p.values[4] = t.x(), p.values[5] = t.y(), p.values[6] = t.z();
-    }
   }
 
   // H (lower triangle, as triplets), gradient and cost at the current values.
@@ -303,7 +276,6 @@ struct DirectProblem::Impl {
       std::copy(x.begin() + at, x.begin() + at + p.ambient(), p.values);
       at += p.ambient();
     }
-    UpdateTied();
   }
 
   void Plus(const Eigen::VectorXd& delta) {
@@ -317,7 +289,6 @@ struct DirectProblem::Impl {
         p.values[0] += delta[p.offset];
       }
     }
-    UpdateTied();
   }
 };
 
@@ -337,26 +308,6 @@ bool DirectProblem::HasParameterBlock(const double* values) const { return impl_
 
 void DirectProblem::SetParameterBlockConstant(const double* values) {
   impl_->parameters.at(impl_->index.at(values)).constant = true;
-}
-
-void DirectProblem::TiePoseBlock(double* follower, const double* leader, const Eigen::Quaterniond& rotation,
-                                 const Eigen::Vector3d& translation) {
-  Parameter& f = impl_->parameters.at(impl_->index.at(follower));
-  const int l = impl_->index.at(leader);
-  if (!f.pose || !impl_->parameters[l].pose || impl_->parameters[l].leader >= 0) {
-    throw std::invalid_argument("DirectProblem::TiePoseBlock: needs two pose blocks, the leader not tied itself");
-  }
-  f.leader = l;
-  f.tie_rotation = rotation.normalized();
-  f.tie_translation = translation;
-  // F P F^-1 for a left perturbation P = (Exp(phi), rho): phi' = R phi, rho' = R rho + t x (R phi).
-  const Eigen::Matrix3d r = f.tie_rotation.toRotationMatrix();
-  Eigen::Matrix3d t_cross;
-  t_cross << 0, -translation.z(), translation.y(), translation.z(), 0, -translation.x(), -translation.y(), translation.x(), 0;
-  f.tie_adjoint.setZero();
-  f.tie_adjoint.block<3, 3>(0, 0) = r;
-  f.tie_adjoint.block<3, 3>(3, 0) = t_cross * r;
-  f.tie_adjoint.block<3, 3>(3, 3) = r;
 }
 
 size_t DirectProblem::AddResidualBlock(ceres::CostFunction* cost, ceres::LossFunction* loss,
@@ -381,11 +332,9 @@ DirectSolverSummary DirectProblem::Solve(const DirectSolverOptions& options) {
   Impl& s = *impl_;
   s.size = 0;
   for (Parameter& p : s.parameters) {
-    const bool fixed = p.constant || p.leader >= 0;
-    p.offset = fixed ? -1 : s.size;
-    if (!fixed) s.size += p.tangent();
+    p.offset = p.constant ? -1 : s.size;
+    if (!p.constant) s.size += p.tangent();
   }
-  s.UpdateTied();
   s.groups.clear();
   s.others.clear();
   std::map<std::array<int, 4>, size_t> group_of;

@@ -56,12 +56,6 @@ class DirectProblem {
   void AddParameterBlock(double* values, bool pose);
   bool HasParameterBlock(const double* values) const;
   void SetParameterBlockConstant(const double* values);
-  // Ties pose block `follower` to pose block `leader`: follower = follower_from_leader * leader
-  // (both cam_from_world) at every step, so the follower has no unknowns of its own and its
-  // residuals move the leader (the cameras of one rig shot). The leader must not be tied itself.
-  void TiePoseBlock(double* follower, const double* leader, const Eigen::Quaterniond& rotation,
-                    const Eigen::Vector3d& translation);
-
   // Takes ownership of `cost` and `loss` (may be null). Every block must have been added.
   size_t AddResidualBlock(ceres::CostFunction* cost, ceres::LossFunction* loss, const std::vector<double*>& blocks);
   void RemoveResidualBlock(size_t id);

@@ -227,10 +227,17 @@ double Linearise(const std::vector<Target>& targets, const std::vector<uint32_t>
 }
 
 
-struct ImageOutcome {
-  Rigid3d pose;
-  size_t visible = 0;
-  double cost_before = 0, cost_after = 0;
+// One image of a shot that moves as one (a rigid rig's shot; or an image alone).
+struct ShotMember {
+  size_t image = 0;
+  std::vector<Target> targets;  // the other images' colours in front of it
+  Rigid3d from_leader;          // its cam_from_world = from_leader * the leader's
+};
+
+struct ShotOutcome {
+  Rigid3d pose;                 // the leader's
+  std::vector<size_t> visible;  // per member
+  std::vector<double> cost_before, cost_after;  // per member: mean Huber cost per seen voxel
   int iterations = 0;
 };
 
@@ -245,72 +252,122 @@ Vector6d PriorResidual(const Rigid3d& pose, const Rigid3d& prior, const MapAlign
   return r;
 }
 
-ImageOutcome AlignImage(const std::vector<Target>& targets, const FloatImage& image, const Camera& camera, double exposure,
-                        const Rigid3d& start, const Rigid3d* prior, double blur_sigma, const MapAlignmentOptions& options) {
-  ImageOutcome out;
+// LM on the leader's pose over every member's voxels (a member's Gauss-Newton system reaches the
+// leader through LeftPerturbationAdjoint), with the leader's prior.
+ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignmentInput& input,
+                      const std::vector<FloatImage>& images, const Rigid3d& start, const Rigid3d* prior, double blur_sigma,
+                      const MapAlignmentOptions& options) {
+  ShotOutcome out;
   out.pose = start;
-  std::vector<float> depth;
-  std::vector<int> winner;
-  double lambda = 1e-4;
+  const size_t m = members.size();
+  out.visible.assign(m, 0), out.cost_before.assign(m, 0), out.cost_after.assign(m, 0);
   // Which voxel is nearest per pixel is decided once, at the round's start: the steps are of a
   // pixel or less, and a fixed set keeps the LM's costs comparable.
-  // A blurred level's neighbouring pixels repeat each other: every stride-th pixel (stride the
-  // blur sigma, rounded down) carries the same information at a fraction of the cost.
-  const int stride = std::max(1, static_cast<int>(blur_sigma));
-  const std::vector<uint32_t> visible =
-      VisibleTargets(targets, camera, out.pose, options.min_depth, stride, &depth, &winner);
-  out.visible = visible.size();
-  if (visible.size() < size_t(options.min_voxels)) return out;
-  // The photometric term in units of its own noise: the measured residual variance per channel
-  // (median of a 3-channel chi-square is 2.37 sigma^2) times the pixels one blurred sample spans,
-  // since neighbouring voxels' residuals are not independent. Only then can the prior weigh
-  // against it: it holds the directions the map does not observe (along a straight street).
-  double weight = 1.0;
+  // A blurred level's neighbouring pixels repeat each other: every stride-th pixel carries the
+  // same information at a fraction of the cost, the stride two blur sigmas but keeping
+  // options.min_samples pixels of the image (measured: on KITTI's 1242 x 375 images every
+  // second pixel scores as every pixel at 60 % of the stage's time; on 320 x 240 simulated ones
+  // the same stride moves the cameras 0.37 -> 0.58 cm from the truth).
+  const Camera& leader_camera = *input.cameras[members.front().image];
+  const double pixels = double(leader_camera.width) * leader_camera.height;
+  const int stride = std::max(1, std::min(static_cast<int>(2 * blur_sigma),
+                                          static_cast<int>(std::sqrt(pixels / options.min_samples))));
+  struct Active {
+    const ShotMember* member;
+    size_t index;
+    const FloatImage* image;
+    const Camera* camera;
+    double exposure, weight;
+    Matrix6d adjoint;
+    std::vector<uint32_t> visible;
+  };
+  std::vector<Active> active;
+  for (size_t k = 0; k < m; ++k) {
+    const ShotMember& member = members[k];
+    const size_t i = member.image;
+    std::vector<float> depth;
+    std::vector<int> winner;
+    Active a{&member, k, &images[i], input.cameras[i], input.exposures[i], 1.0,
+             LeftPerturbationAdjoint(member.from_leader), {}};
+    a.visible =
+        VisibleTargets(member.targets, *a.camera, member.from_leader * out.pose, options.min_depth, stride, &depth, &winner);
+    out.visible[k] = a.visible.size();
+    if (a.visible.size() < size_t(options.min_voxels)) continue;
+    // The photometric term in units of its own noise: the measured residual variance per channel
+    // (median of a 3-channel chi-square is 2.37 sigma^2) times the pixels one blurred sample spans,
+    // since neighbouring voxels' residuals are not independent. Only then can the prior weigh
+    // against it: it holds the directions the map does not observe (along a straight street).
+    if (prior != nullptr) {
+      std::vector<double> squared;
+      Linearise(member.targets, a.visible, *a.image, *a.camera, a.exposure, member.from_leader * out.pose, options, nullptr,
+                nullptr, &squared);
+      if (squared.empty()) continue;
+      std::nth_element(squared.begin(), squared.begin() + squared.size() / 2, squared.end());
+      const double variance = std::max(squared[squared.size() / 2] / 2.37, 1.0);
+      const double footprint = std::pow(2 * std::max(blur_sigma, 0.5) + 1, 2);
+      a.weight = stride * stride / (variance * footprint);
+    }
+    active.push_back(std::move(a));
+  }
+  if (active.empty()) return out;
   Vector6d prior_jacobian;  // diagonal: the whitened residual's
   prior_jacobian << Eigen::Vector3d::Constant(180 / M_PI / options.prior_rotation_deg),
       Eigen::Vector3d::Constant(1 / options.prior_translation_m);
-  if (prior != nullptr) {
-    std::vector<double> squared;
-    Linearise(targets, visible, image, camera, exposure, out.pose, options, nullptr, nullptr, &squared);
-    if (squared.empty()) return out;
-    std::nth_element(squared.begin(), squared.begin() + squared.size() / 2, squared.end());
-    const double variance = std::max(squared[squared.size() / 2] / 2.37, 1.0);
-    const double footprint = std::pow(2 * std::max(blur_sigma, 0.5) + 1, 2);
-    weight = stride * stride / (variance * footprint);
-  }
-  auto total = [&](double photometric, const Rigid3d& pose) {
-    double c = weight * photometric;
-    if (prior != nullptr) c += PriorResidual(pose, *prior, options).squaredNorm();
+  // The weighted photometric cost at a leader pose, each member's mean per voxel, and with `h`/`g`
+  // the leader's Gauss-Newton system.
+  auto photometric = [&](const Rigid3d& pose, std::vector<double>* per_member, Matrix6d* h, Vector6d* g) {
+    double c = 0;
+    if (h != nullptr) h->setZero(), g->setZero();
+    for (const Active& a : active) {
+      Matrix6d hk;
+      Vector6d gk;
+      const double ck = Linearise(a.member->targets, a.visible, *a.image, *a.camera, a.exposure,
+                                  a.member->from_leader * pose, options, h != nullptr ? &hk : nullptr, &gk);
+      c += a.weight * ck;
+      if (per_member != nullptr) (*per_member)[a.index] = ck / a.visible.size();
+      if (h == nullptr) continue;
+      *h += a.weight * a.adjoint.transpose() * hk * a.adjoint;
+      *g += a.weight * a.adjoint.transpose() * gk;
+    }
     return c;
   };
+  auto total = [&](double weighted, const Rigid3d& pose) {
+    return prior != nullptr ? weighted + PriorResidual(pose, *prior, options).squaredNorm() : weighted;
+  };
+  // Each trial is linearised as it is evaluated: an accepted trial's system is the next
+  // iteration's, so every accepted step costs one pass over the voxels instead of two.
+  double lambda = 1e-4;
+  Matrix6d h;
+  Vector6d g;
+  std::vector<double> per_member(m, 0);
+  double cost = total(photometric(out.pose, &per_member, &h, &g), out.pose);
+  out.cost_before = out.cost_after = per_member;
   for (int it = 0; it < options.max_iterations; ++it) {
-    Matrix6d h;
-    Vector6d g;
-    const double photometric = Linearise(targets, visible, image, camera, exposure, out.pose, options, &h, &g);
-    const double cost = total(photometric, out.pose);
-    h *= weight, g *= weight;
+    Matrix6d system = h;
+    Vector6d gradient = g;
     if (prior != nullptr) {
-      h.diagonal() += prior_jacobian.cwiseAbs2();
-      g += prior_jacobian.cwiseProduct(PriorResidual(out.pose, *prior, options));
+      system.diagonal() += prior_jacobian.cwiseAbs2();
+      gradient += prior_jacobian.cwiseProduct(PriorResidual(out.pose, *prior, options));
     }
-    if (it == 0) out.cost_before = photometric / visible.size();
-    out.cost_after = photometric / visible.size();
     ++out.iterations;
     bool accepted = false;
     for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
-      Matrix6d damped = h;
-      damped.diagonal() += lambda * h.diagonal();
-      const Vector6d delta = -damped.ldlt().solve(g);
+      Matrix6d damped = system;
+      damped.diagonal() += lambda * system.diagonal();
+      const Vector6d delta = -damped.ldlt().solve(gradient);
       if (!delta.allFinite()) break;
       const Rigid3d trial = PerturbCamFromWorld(out.pose, delta);
-      const double trial_photometric = Linearise(targets, visible, image, camera, exposure, trial, options, nullptr, nullptr);
-      const double trial_cost = total(trial_photometric, trial);
+      std::vector<double> trial_per_member(m, 0);
+      Matrix6d trial_h;
+      Vector6d trial_g;
+      const double trial_cost = total(photometric(trial, &trial_per_member, &trial_h, &trial_g), trial);
       if (trial_cost < cost) {
-        out.pose = trial;
-        out.cost_after = trial_photometric / visible.size();
+        const bool converged = cost - trial_cost < kFunctionTolerance * cost;
+        out.pose = trial, cost = trial_cost, h = trial_h, g = trial_g;
+        out.cost_after = trial_per_member;
         lambda = std::max(lambda * 0.3, 1e-7);
         accepted = true;
-        if (cost - trial_cost < kFunctionTolerance * cost) return out;
+        if (converged) return out;
       } else {
         lambda *= 10;
       }
@@ -371,6 +428,7 @@ std::string MapAlignmentOptions::Check() const {
   if (rounds_per_level < 1) return "alignment.rounds_per_level must be >= 1";
   if (max_iterations < 1) return "alignment.max_iterations must be >= 1";
   if (min_voxels < 1) return "alignment.min_voxels must be >= 1";
+  if (min_samples < 1) return "alignment.min_samples must be >= 1";
   if (hold_window < 0) return "alignment.hold_window must be >= 0 (0: all images)";
   if (!(huber > 0)) return "alignment.huber must be positive";
   if (!(prior_translation_m > 0) || !(prior_rotation_deg > 0)) return "alignment.prior_translation_m and prior_rotation_deg must be positive";
@@ -384,21 +442,33 @@ MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std:
   MapAlignmentResult result;
   result.cam_from_world = cam_from_world;
   result.voxels_seen.assign(n, 0);
+  std::vector<std::vector<size_t>> groups = input.groups;
+  if (groups.empty()) {
+    for (size_t i = 0; i < n; ++i) groups.push_back({i});
+  }
+  // A shot keeps its images' relative poses as the stage found them.
+  std::vector<Rigid3d> from_leader(n);
+  for (const std::vector<size_t>& group : groups) {
+    for (size_t i : group) from_leader[i] = cam_from_world[i] * cam_from_world[group[0]].Inverse();
+  }
+  auto follow = [&](std::vector<Rigid3d>* poses) {
+    for (const std::vector<size_t>& group : groups) {
+      for (size_t i : group) (*poses)[i] = from_leader[i] * (*poses)[group[0]];
+    }
+  };
   const VoxelGrid grid = BuildGrid(input, options.voxel_size);
   result.map_voxels = grid.centre.size();
   const int levels = static_cast<int>(options.blur_sigmas.size());
   std::vector<double> cost_before(n, 0), cost_after(n, 0);
-  Progress progress("alignment: images aligned to the coloured map", n * levels * options.rounds_per_level);
+  Progress progress("alignment: shots aligned to the coloured map", groups.size() * levels * options.rounds_per_level);
   for (int level = 0; level < levels; ++level) {
     std::vector<FloatImage> images(n);
 #pragma omp parallel for schedule(dynamic, 1)
     for (long i = 0; i < static_cast<long>(n); ++i) images[i] = Blurred(*input.images[i], options.blur_sigmas[level]);
     for (int round = 0; round < options.rounds_per_level; ++round) {
       const MapColours colours = ColourMap(input, grid, images, result.cam_from_world, options);
-      std::vector<ImageOutcome> outcomes(n);
-#pragma omp parallel for schedule(dynamic, 1)
-      for (long i = 0; i < static_cast<long>(n); ++i) {
-        // The other images' colours of every voxel in front of this camera.
+      // The other images' colours of every voxel in front of camera i.
+      auto targets_of = [&](size_t i) {
         std::vector<Target> targets;
         const Eigen::Matrix3d rotation = result.cam_from_world[i].rotation.toRotationMatrix();
         const Camera& camera = *input.cameras[i];
@@ -421,39 +491,66 @@ MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std:
           if (count == 0) continue;
           targets.push_back({grid.centre[v], sum / count});
         }
-        const Rigid3d* prior = input.prior_cam_from_world.empty() ? nullptr : &input.prior_cam_from_world[i];
-        outcomes[i] = AlignImage(targets, images[i], camera, input.exposures[i], result.cam_from_world[i], prior,
-                                 options.blur_sigmas[level], options);
+        return targets;
+      };
+      std::vector<ShotOutcome> outcomes(groups.size());
+#pragma omp parallel for schedule(dynamic, 1)
+      for (long s = 0; s < static_cast<long>(groups.size()); ++s) {
+        const std::vector<size_t>& group = groups[s];
+        std::vector<ShotMember> members;
+        for (size_t i : group) members.push_back({i, targets_of(i), from_leader[i]});
+        const Rigid3d* prior = input.prior_cam_from_world.empty() ? nullptr : &input.prior_cam_from_world[group[0]];
+        outcomes[s] = AlignShot(members, input, images, result.cam_from_world[group[0]], prior, options.blur_sigmas[level],
+                                options);
         progress.Tick();
       }
-      for (size_t i = 0; i < n; ++i) {
-        result.cam_from_world[i] = outcomes[i].pose;
-        result.voxels_seen[i] = outcomes[i].visible;
-        result.iterations += outcomes[i].iterations;
-        if (level == levels - 1 && round == 0) cost_before[i] = outcomes[i].cost_before;
-        if (level == levels - 1) cost_after[i] = outcomes[i].cost_after;
+      for (size_t s = 0; s < groups.size(); ++s) {
+        result.cam_from_world[groups[s][0]] = outcomes[s].pose;
+        result.iterations += outcomes[s].iterations;
+        for (size_t k = 0; k < groups[s].size(); ++k) {
+          const size_t i = groups[s][k];
+          result.voxels_seen[i] = outcomes[s].visible[k];
+          if (level == levels - 1 && round == 0) cost_before[i] = outcomes[s].cost_before[k];
+          if (level == levels - 1) cost_after[i] = outcomes[s].cost_after[k];
+        }
       }
       if (!input.prior_cam_from_world.empty()) {
-        HoldMeanDeviation(input.prior_cam_from_world, options.hold_mean_rotation, options.hold_mean_translation,
-                          options.hold_window, &result.cam_from_world);
+        // Over the shots' leaders: a rigid shot's other images follow.
+        std::vector<Rigid3d> leader_priors, leaders;
+        for (const std::vector<size_t>& group : groups) {
+          leader_priors.push_back(input.prior_cam_from_world[group[0]]);
+          leaders.push_back(result.cam_from_world[group[0]]);
+        }
+        HoldMeanDeviation(leader_priors, options.hold_mean_rotation, options.hold_mean_translation, options.hold_window,
+                          &leaders);
+        for (size_t s = 0; s < groups.size(); ++s) result.cam_from_world[groups[s][0]] = leaders[s];
+      }
+      follow(&result.cam_from_world);
+    }
+  }
+  // A shot is judged and kept as one: its largest motion, and none of its images seeing enough.
+  double before = 0, after = 0;
+  size_t counted = 0;
+  for (const std::vector<size_t>& group : groups) {
+    bool too_far = false, seen = false;
+    for (size_t i : group) {
+      const Rigid3d& start = cam_from_world[i];
+      const Rigid3d& end = result.cam_from_world[i];
+      too_far = too_far || (end.OriginInSource() - start.OriginInSource()).norm() > options.max_translation ||
+                RotationDifferenceDeg(end.rotation, start.rotation) > options.max_rotation_deg;
+      seen = seen || result.voxels_seen[i] >= size_t(options.min_voxels);
+    }
+    for (size_t i : group) {
+      if (too_far || !seen) {
+        result.cam_from_world[i] = cam_from_world[i];
+        result.kept_at_input.push_back(i);
+      } else if (result.voxels_seen[i] >= size_t(options.min_voxels)) {
+        before += cost_before[i], after += cost_after[i];
+        ++counted;
       }
     }
   }
-  double before = 0, after = 0;
-  size_t counted = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const Rigid3d& start = cam_from_world[i];
-    const Rigid3d& end = result.cam_from_world[i];
-    const bool too_far = (end.OriginInSource() - start.OriginInSource()).norm() > options.max_translation ||
-                         RotationDifferenceDeg(end.rotation, start.rotation) > options.max_rotation_deg;
-    if (too_far || result.voxels_seen[i] < size_t(options.min_voxels)) {
-      result.cam_from_world[i] = start;
-      result.kept_at_input.push_back(i);
-      continue;
-    }
-    before += cost_before[i], after += cost_after[i];
-    ++counted;
-  }
+  std::sort(result.kept_at_input.begin(), result.kept_at_input.end());
   for (size_t i = 0; i < n; ++i) {
     result.moved_m.push_back((result.cam_from_world[i].OriginInSource() - cam_from_world[i].OriginInSource()).norm());
     result.turned_deg.push_back(RotationDifferenceDeg(result.cam_from_world[i].rotation, cam_from_world[i].rotation));

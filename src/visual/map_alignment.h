@@ -45,6 +45,9 @@ struct MapAlignmentOptions {
   bool hold_mean_translation = true;
   int hold_window = 0;  // images the mean is taken over (centred on each image); 0: all
   int min_voxels = 1000;       // an image seeing fewer voxels keeps its pose
+  // Pixels an image is sampled at, at least: a level blurred by sigma is sampled every 2 sigma
+  // pixels, or as densely as keeps this many (AlignShot).
+  int min_samples = 100000;
   // An image moved further than this from where the stage found it is put back (a guard, as the
   // patch BA's): its map evidence did not hold it.
   double max_translation = 0.3;    // metres
@@ -63,6 +66,9 @@ struct MapAlignmentInput {
   // Per image, where the LiDAR puts the camera (its trajectory at the image time times
   // lidar_from_cam); empty: no prior.
   std::vector<Rigid3d> prior_cam_from_world;
+  // Images that move as one, leader first (a rigid rig's shots: the others keep their pose
+  // relative to the leader, and only the leader's prior counts); empty: each image alone.
+  std::vector<std::vector<size_t>> groups;
 };
 
 struct MapAlignmentResult {

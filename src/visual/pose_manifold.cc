@@ -24,6 +24,15 @@ Eigen::Matrix<double, 7, 6> PlusJacobianAt(const double* x) {
 
 }  // namespace
 
+Eigen::Matrix<double, 6, 6> LeftPerturbationAdjoint(const Rigid3d& f) {
+  const Eigen::Matrix3d r = f.rotation.toRotationMatrix();
+  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
+  a.block<3, 3>(0, 0) = r;
+  a.block<3, 3>(3, 0) = SkewSymmetric(f.translation) * r;
+  a.block<3, 3>(3, 3) = r;
+  return a;
+}
+
 Rigid3d PerturbCamFromWorld(const Rigid3d& cam_from_world, const Eigen::Matrix<double, 6, 1>& delta) {
   const Eigen::Quaterniond dq = ExpSO3(delta.head<3>());
   return Rigid3d((dq * cam_from_world.rotation).normalized(), dq * cam_from_world.translation + delta.tail<3>());

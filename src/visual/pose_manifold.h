@@ -16,6 +16,10 @@ namespace lvba {
 // Plus on a Rigid3d: (Exp(phi) q, Exp(phi) t + rho) for delta = (phi, rho).
 Rigid3d PerturbCamFromWorld(const Rigid3d& cam_from_world, const Eigen::Matrix<double, 6, 1>& delta);
 
+// For poses tied as follower = F * leader (cam_from_world), a left perturbation of the leader is
+// F's adjoint times it for the follower: phi' = R phi, rho' = R rho + t x (R phi), F = (R, t).
+Eigen::Matrix<double, 6, 6> LeftPerturbationAdjoint(const Rigid3d& follower_from_leader);
+
 class CamFromWorldManifold : public ceres::Manifold {
  public:
   int AmbientSize() const override { return 7; }

@@ -35,22 +35,48 @@ Eigen::Matrix<T, 3, 1> CentreDeviation(const T* x, const T* d, const Rigid3d& pr
   return -(Rotation(x).conjugate() * Translation(x)) + q_prior.conjugate() * t_prior;
 }
 
+// Whitened difference of pose block x from the pose (q, t): the small rotation vector of x * q^-1
+// over sr and the camera centres' difference over st (centres, so that the translation residual
+// does not mix in the rotation error).
+template <typename T>
+void WhitenedPoseDifference(const T* x, const Eigen::Quaternion<T>& q, const Eigen::Matrix<T, 3, 1>& t, double sr,
+                            double st, T* r) {
+  const Eigen::Matrix<T, 3, 1> rot = SmallRotationVector(Rotation(x) * q.conjugate());
+  const Eigen::Matrix<T, 3, 1> deviation = -(Rotation(x).conjugate() * Translation(x)) + q.conjugate() * t;
+  for (int k = 0; k < 3; ++k) {
+    r[k] = rot[k] / T(sr);
+    r[3 + k] = deviation[k] / T(st);
+  }
+}
+
 // Autodiff: a few hundred residuals per problem, not the hot path.
 struct CorrectedPosePrior {
   CorrectedPosePrior(const Rigid3d& prior, double sr, double st) : prior_(prior), sr_(sr), st_(st) {}
   template <typename T>
   bool operator()(const T* x, const T* d, T* r) const {
+    // D * P.
     const Eigen::Quaternion<T> q_prior = Rotation(d) * prior_.rotation.cast<T>();
-    const Eigen::Matrix<T, 3, 1> rot = SmallRotationVector(Rotation(x) * q_prior.conjugate());
-    // Camera centres, so the translation residual does not mix in the rotation error.
-    const Eigen::Matrix<T, 3, 1> deviation = CentreDeviation(x, d, prior_);
-    for (int k = 0; k < 3; ++k) {
-      r[k] = rot[k] / T(sr_);
-      r[3 + k] = deviation[k] / T(st_);
-    }
+    const Eigen::Matrix<T, 3, 1> t_prior = Rotation(d) * prior_.translation.cast<T>() + Translation(d);
+    WhitenedPoseDifference(x, q_prior, t_prior, sr_, st_, r);
     return true;
   }
   Rigid3d prior_;
+  double sr_, st_;
+};
+
+struct RigTie {
+  RigTie(const Rigid3d& relative, double sr, double st) : relative_(relative), sr_(sr), st_(st) {}
+  template <typename T>
+  bool operator()(const T* follower, const T* leader, const T* e, T* r) const {
+    // predicted = E * R * leader.
+    const Eigen::Quaternion<T> q_er = Rotation(e) * relative_.rotation.cast<T>();
+    const Eigen::Matrix<T, 3, 1> t_er = Rotation(e) * relative_.translation.cast<T>() + Translation(e);
+    const Eigen::Quaternion<T> q_pred = q_er * Rotation(leader);
+    const Eigen::Matrix<T, 3, 1> t_pred = q_er * Translation(leader) + t_er;
+    WhitenedPoseDifference(follower, q_pred, t_pred, sr_, st_, r);
+    return true;
+  }
+  Rigid3d relative_;
   double sr_, st_;
 };
 
@@ -103,6 +129,10 @@ ceres::CostFunction* MakeCommonOffsetPriorCost(const std::vector<Rigid3d>& prior
 ceres::CostFunction* MakeCorrectedPosePriorCost(const Rigid3d& prior_cam_from_world, double sigma_rad, double sigma_m) {
   return new ceres::AutoDiffCostFunction<CorrectedPosePrior, 6, 7, 7>(
       new CorrectedPosePrior(prior_cam_from_world, sigma_rad, sigma_m));
+}
+
+ceres::CostFunction* MakeRigTieCost(const Rigid3d& follower_from_leader, double sigma_rad, double sigma_m) {
+  return new ceres::AutoDiffCostFunction<RigTie, 6, 7, 7, 7>(new RigTie(follower_from_leader, sigma_rad, sigma_m));
 }
 
 ceres::CostFunction* MakeCorrectionPriorCost(double sigma_rad, double sigma_m) {

@@ -31,6 +31,14 @@ ceres::CostFunction* MakeCorrectedPosePriorCost(const Rigid3d& prior_cam_from_wo
 ceres::CostFunction* MakeCommonOffsetPriorCost(const std::vector<Rigid3d>& prior_cam_from_world, double sigma_m,
                                                double saturation_m);
 
+// Residuals (6) of a rigid rig's follower image against its shot's leader: follower = E * R *
+// leader (cam_from_world), R the calibrated follower_from_leader of the shot (their priors), E the
+// follower camera's rig correction (cam_from_cam', one per camera, shared by every shot): rotation
+// difference / sigma_rad and centre difference / sigma_m, as MakeCorrectedPosePriorCost. With
+// sigmas far below the photometric resolution it holds the rig rigid while letting E, and through
+// it the rig's relative calibration, be estimated. Parameter blocks: follower, leader, E (7 each).
+ceres::CostFunction* MakeRigTieCost(const Rigid3d& follower_from_leader, double sigma_rad, double sigma_m);
+
 // Residuals (6) of D against identity: rotation vector / sigma_rad, translation / sigma_m.
 ceres::CostFunction* MakeCorrectionPriorCost(double sigma_rad, double sigma_m);
 

@@ -18,7 +18,7 @@
 #include "visual/photometric_noise.h"
 #include "visual/pose_manifold.h"
 #include "visual/pose_prior.h"
-#include "visual/tied_pose_cost.h"
+#include "visual/rig_shots.h"
 
 namespace lvba {
 namespace {
@@ -78,38 +78,12 @@ class CeresBackend {
  public:
   using Id = ceres::ResidualBlockId;
   CeresBackend() : problem_(Options()) {}
-  // A tied pose is not a parameter block of its own: residuals on it take its leader's block
-  // through TiedPoseCost. Tie before adding residuals on either.
-  void Tie(double* follower, double* leader, const Rigid3d& follower_from_leader) {
-    ties_[follower] = {leader, follower_from_leader};
-  }
-  void AddPose(double* x) { problem_.AddParameterBlock(Leader(x), 7, &manifold_); }
+  void AddPose(double* x) { problem_.AddParameterBlock(x, 7, &manifold_); }
   void AddScalar(double* x) { problem_.AddParameterBlock(x, 1); }
-  bool Has(double* x) const { return problem_.HasParameterBlock(Leader(x)); }
-  void SetConstant(double* x) {
-    if (ties_.count(x) == 0) problem_.SetParameterBlockConstant(x);
-  }
+  bool Has(double* x) const { return problem_.HasParameterBlock(x); }
+  void SetConstant(double* x) { problem_.SetParameterBlockConstant(x); }
   Id Add(ceres::CostFunction* cost, ceres::LossFunction* loss, const std::vector<double*>& blocks) {
-    std::vector<std::optional<Rigid3d>> ties(blocks.size());
-    std::vector<int> outer_of(blocks.size());
-    std::vector<double*> outer;
-    bool tied = false;
-    for (size_t k = 0; k < blocks.size(); ++k) {
-      double* block = blocks[k];
-      auto it = ties_.find(block);
-      if (it != ties_.end()) block = it->second.first, ties[k] = it->second.second, tied = true;
-      auto at = std::find(outer.begin(), outer.end(), block);
-      outer_of[k] = static_cast<int>(at - outer.begin());
-      if (at == outer.end()) outer.push_back(block);
-    }
-    if (tied) cost = new TiedPoseCost(cost, outer_of, ties);
-    return problem_.AddResidualBlock(cost, loss, tied ? outer : blocks);
-  }
-  // The tied poses from their leaders' values (after a solve).
-  void UpdateTied() {
-    for (const auto& [follower, tie] : ties_) {
-      PoseToBlock(tie.second * BlockToPose(tie.first), follower);
-    }
+    return problem_.AddResidualBlock(cost, loss, blocks);
   }
   void Remove(Id id) { problem_.RemoveResidualBlock(id); }
   double BlockCost(Id id) {
@@ -118,11 +92,6 @@ class CeresBackend {
     return c;
   }
   DirectSolverSummary Solve(const VisualBAOptions& o) {
-    const DirectSolverSummary s = SolveProblem(o);
-    UpdateTied();
-    return s;
-  }
-  DirectSolverSummary SolveProblem(const VisualBAOptions& o) {
     ceres::Solver::Options solver;
     solver.minimizer_type = ceres::TRUST_REGION;
     solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -157,22 +126,13 @@ class CeresBackend {
     o.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     return o;
   }
-  double* Leader(double* x) const {
-    auto it = ties_.find(x);
-    return it == ties_.end() ? x : it->second.first;
-  }
   CamFromWorldManifold manifold_;
-  std::map<double*, std::pair<double*, Rigid3d>> ties_;
   ceres::Problem problem_;
 };
 
 class DirectBackend {
  public:
   using Id = size_t;
-  void Tie(double* follower, double* leader, const Rigid3d& follower_from_leader) {
-    AddPose(follower), AddPose(leader);
-    problem_.TiePoseBlock(follower, leader, follower_from_leader.rotation, follower_from_leader.translation);
-  }
   void AddPose(double* x) { problem_.AddParameterBlock(x, true); }
   void AddScalar(double* x) { problem_.AddParameterBlock(x, false); }
   bool Has(double* x) const { return problem_.HasParameterBlock(x); }
@@ -303,16 +263,36 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(Reconstruction* rec) const {
     const PhotometricCost* cost;  // owned by the problem
   };
   std::vector<Block> blocks;
-  // A rigid rig: every image of a shot follows the shot's first image (in id order) at the
-  // relative pose of their priors.
+  // A rigid rig: every image of a shot follows the shot's leader at the relative pose of their
+  // priors, corrected by its camera's rig correction E (pose_prior.h's MakeRigTieCost), one per
+  // follower camera and shared by all shots.
   std::set<image_t> followers;
+  std::map<camera_t, std::array<double, 7>> rig_corrections;
   if (options_.rig_rigid) {
-    std::map<uint32_t, image_t> leader_of_shot;
-    for (image_t id : config_.images) {
-      const uint32_t shot = frames.shots.at(id);
-      auto [it, first] = leader_of_shot.emplace(shot, id);
-      if (first) continue;
-      problem.Tie(poses[id].data(), poses[it->second].data(), priors[id] * priors[it->second].Inverse());
+    // The leader is the image of the rig's first camera, so D is that camera's correction.
+    const std::vector<image_t> images(config_.images.begin(), config_.images.end());
+    std::vector<uint32_t> shots, cameras;
+    for (image_t id : images) shots.push_back(frames.shots.at(id)), cameras.push_back(frames.CameraOf(id).camera_id);
+    std::map<image_t, image_t> leader_of;
+    for (const std::vector<size_t>& group : RigShotGroups(shots, cameras)) {
+      for (size_t k : group) leader_of[images[k]] = images[group[0]];
+    }
+    for (image_t id : images) {
+      const image_t leader = leader_of.at(id);
+      if (leader == id) continue;
+      const camera_t camera = frames.CameraOf(id).camera_id;
+      auto [e, added] = rig_corrections.try_emplace(camera);
+      if (added) {
+        auto known = config_.rig_corrections.find(camera);
+        PoseToBlock(known == config_.rig_corrections.end() ? Rigid3d() : known->second, e->second.data());
+        problem.AddPose(e->second.data());
+        problem.Add(MakeCorrectionPriorCost(options_.rig_prior_deg * M_PI / 180, options_.rig_prior_m), nullptr,
+                    {e->second.data()});
+      }
+      problem.AddPose(poses[id].data()), problem.AddPose(poses[leader].data());
+      problem.Add(MakeRigTieCost(priors[id] * priors[leader].Inverse(), options_.rig_tie_deg * M_PI / 180,
+                                 options_.rig_tie_m),
+                  nullptr, {poses[id].data(), poses[leader].data(), e->second.data()});
       followers.insert(id);
     }
   }
@@ -376,6 +356,7 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(Reconstruction* rec) const {
   }
   SetPointErrors(pairs, blocks, make_cost, report.noise.sigma, poses, exposures, rec);
   report.prior_correction = BlockToPose(correction.data());
+  for (const auto& [camera, e] : rig_corrections) report.rig_corrections[camera] = BlockToPose(e.data());
   for (image_t id : config_.images) {
     Image& image = rec->GetImage(id);
     image.cam_from_world = BlockToPose(poses[id].data());
@@ -454,9 +435,11 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
       Reconstruction rec = ScenePointsToReconstruction(points, frames.cameras, result.cam_from_world, result.exposures, names);
       config.level = level;
       config.prior_correction = result.prior_correction;
+      config.rig_corrections = result.rig_corrections;
       config.correction_covariance = level == 0 && outer + 1 == options.outer_iterations;  // the last solve
       const AdjusterReport report = PhotometricBundleAdjuster(options, config).Solve(&rec);
       result.prior_correction = report.prior_correction;
+      result.rig_corrections = report.rig_corrections;
       if (first) result.initial_cost = report.initial_cost, first = false;
       result.final_cost = report.final_cost;
       result.noise = report.noise;
@@ -475,15 +458,12 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
   }
   // The images that move as one: a rigid rig's shots (leader first), else each image alone.
   std::vector<std::vector<size_t>> groups;
-  std::map<uint32_t, size_t> group_of_shot;
-  for (size_t i = 0; i < n; ++i) {
-    if (!options.rig_rigid || frames.shots.empty()) {
-      groups.push_back({i});
-      continue;
-    }
-    auto [it, added] = group_of_shot.emplace(frames.shots[i], groups.size());
-    if (added) groups.emplace_back();
-    groups[it->second].push_back(i);
+  if (options.rig_rigid && !frames.shots.empty()) {
+    std::vector<uint32_t> cameras;
+    for (size_t i = 0; i < n; ++i) cameras.push_back(frames.CameraOf(i).camera_id);
+    groups = RigShotGroups(frames.shots, cameras);
+  } else {
+    for (size_t i = 0; i < n; ++i) groups.push_back({i});
   }
   if (result.correction_covariance) {
     const Eigen::Matrix3d rotation_covariance = result.correction_covariance->topLeftCorner<3, 3>();
@@ -498,7 +478,9 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
       for (const std::vector<size_t>& group : groups) {
         for (size_t k = 1; k < group.size(); ++k) {
           const size_t i = group[k], leader = group[0];
-          result.cam_from_world[i] = priors[i] * priors[leader].Inverse() * result.cam_from_world[leader];
+          auto e = result.rig_corrections.find(frames.CameraOf(i).camera_id);
+          const Rigid3d rig = e == result.rig_corrections.end() ? Rigid3d() : e->second;
+          result.cam_from_world[i] = rig * priors[i] * priors[leader].Inverse() * result.cam_from_world[leader];
         }
       }
       result.prior_correction = Rigid3d();

@@ -10,11 +10,14 @@
 //                             reconstruction (images = poses + exposures; points3D = scene points,
 //                             track[0] the reference frame, the rest targets), with PhotometricCost
 //                             where COLMAP puts its reprojection cost, plus one pose-prior block per
-//                             image (as COLMAP's pose-prior adjuster), and solves with LM.
+//                             image (as COLMAP's pose-prior adjuster; a rigid rig: one per shot and
+//                             a tie per other image, pose_prior.h's MakeRigTieCost), and solves
+//                             with LM.
 //   RunVisualBA               coarse to fine over the pyramid; at each level and outer iteration the
 //                             scene points, visibility and reference colours are regenerated with
 //                             the current poses.
 
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -43,6 +46,8 @@ struct VisualBAConfig {
   int level = 0;
   std::vector<Rigid3d> priors;
   Rigid3d prior_correction;
+  // A rigid rig's follower cameras' corrections E (pose_prior.h's MakeRigTieCost) to start from.
+  std::map<camera_t, Rigid3d> rig_corrections;
 
   // Empty when the config can build a problem over `reconstruction`, else what is missing.
   std::string Check(const Reconstruction& reconstruction) const;
@@ -58,6 +63,7 @@ struct AdjusterReport {
   // estimated and the config asked for it: the data's evidence for the common correction.
   std::optional<Eigen::Matrix<double, 6, 6>> correction_covariance;
   Rigid3d prior_correction;  // D at the solution
+  std::map<camera_t, Rigid3d> rig_corrections;  // E per follower camera at the solution
 };
 
 class PhotometricBundleAdjuster {
@@ -82,6 +88,9 @@ struct VisualBAResult {
   std::vector<double> exposures;        // per frame, first = 1
   // Estimated D = cam_from_cam' of the priors: lidar_from_cam' = lidar_from_cam * D^-1.
   Rigid3d prior_correction;
+  // A rigid rig's corrections E of its follower cameras (cam_from_cam' relative to the shot's
+  // leader through their calibration; pose_prior.h's MakeRigTieCost).
+  std::map<camera_t, Rigid3d> rig_corrections;
   Reconstruction scene;                 // the last level's scene points as points3D
   size_t local_points = 0, global_points = 0, residual_blocks = 0;
   int iterations = 0;

@@ -58,6 +58,8 @@ std::string VisualBAOptions::Check() const {
   if (!(photometric_sigma > 0)) return "photometric_sigma must be positive";
   if (!(prior_rotation_deg > 0) || !(prior_translation_m > 0)) return "prior sigmas must be positive";
   if (!(extrinsic_prior_deg > 0) || !(extrinsic_prior_m > 0)) return "extrinsic prior sigmas must be positive";
+  if (!(rig_prior_deg > 0) || !(rig_prior_m > 0)) return "rig prior sigmas must be positive";
+  if (!(rig_tie_deg > 0) || !(rig_tie_m > 0)) return "rig tie sigmas must be positive";
   if (!(extrinsic_min_chi2 >= 0)) return "extrinsic_min_chi2 must be >= 0";
   if (!(common_offset_prior_m > 0)) return "common_offset_prior_m must be positive";
   if (common_offset_window < 0 || common_offset_window == 1) return "common_offset_window must be 0 (all frames) or >= 2";

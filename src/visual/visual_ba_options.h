@@ -47,10 +47,10 @@ struct VisualBAOptions {
   double alpha3 = 0.5;             // eq. (3): NCC of reference and warped target patch
   int window = 3;                  // local visibility: targets within +-3 frames (II-C-2)
   // A rig: the other cameras' images are targets within +-this many shots (the reference camera's
-  // own within +-window). The whole window by default: on KITTI's colour pair the other camera's
-  // farther views carry most of what the rig adds (1 instead of 3: 2.0x instead of 2.5x the
-  // one-camera run's time, camera 2 -0.21 dB; BENCHMARKS.md, camera rigs).
-  int rig_window = 3;
+  // own within +-window); 0: the same shot's only. Measured on KITTI's colour pair, rigid, with
+  // the map alignment (BENCHMARKS.md, camera rigs): all 51 shots 16.175 / 16.185 / 16.171 dB at
+  // 0 / 1 / 3, in 115.6 / 118.5 / ~150 s; 8 shots camera 2 19.290 / 19.027 / 19.130 (alone 19.28).
+  int rig_window = 0;
   bool global_points = true;       // II-C-3; --no-global-points is the paper's "w/o GSP"
   bool estimate_exposure = true;   // Appendix A; --no-exposure is "w/o RET" (all eps = 1)
   // The photometric residuals are divided by a standard deviation so that they and the pose
@@ -78,14 +78,27 @@ struct VisualBAOptions {
   // it is no evidence to move a calibrated extrinsic by. Raise it to refine the translation.
   bool estimate_extrinsic_correction = true;
   // A rig of several cameras: true keeps each shot's images at the relative poses of their LiDAR
-  // priors (the calibrated extrinsics, for cameras that fire together), so a shot has one pose
-  // and every camera's patches move it; false frees every image. Free by default, measured: on
-  // the simulator the two agree (rigid 0.35 cm, free 0.33 cm median error), but on KITTI's colour
-  // pair the rigid solve turns every shot by a common 1 deg (8 shots: 17.53 dB against the LiDAR
-  // BA's 18.54; all 51: camera 2 -0.06 dB against one camera), while free images gain (18.73;
-  // +0.02 dB) at a baseline spread of 15-38 mm. Why the rigid problem drifts there is open
-  // (docs/method.md, camera rigs).
-  bool rig_rigid = false;
+  // priors (the calibrated extrinsics, for cameras that fire together) times each camera's rig
+  // correction E (MakeRigTieCost), so a shot has one pose that every camera's patches move and
+  // the baseline is the same in every shot; false frees every image (each with its own prior).
+  // Measured on KITTI's colour pair (BENCHMARKS.md, camera rigs): without E the rigid solve
+  // turned every shot by a common 1 deg (8 shots: 17.53 dB against the free images' 18.73); a
+  // 0.05 deg relative rotation of camera 3 found by E removes it (18.72), and on all 51 shots the
+  // rigid rig scores as the free images did (16.171 against 16.18) at a baseline spread of 0.4 mm
+  // instead of 25 mm.
+  bool rig_rigid = true;
+  // A rigid rig's relative calibration: each follower camera's correction E has this prior
+  // towards identity. The rotation is the camera's relative calibration uncertainty. The
+  // translation is held unless raised, as D's: measured on KITTI, a free E moves camera 3 8 mm
+  // along the baseline, the direction the colorize-and-render judge disagrees with (it prefers
+  // 14 mm the other way at the LiDAR BA's poses), for -0.17 dB.
+  double rig_prior_deg = 1.0;
+  double rig_prior_m = 1e-5;
+  // How rigidly a shot's images follow its leader (MakeRigTieCost's sigmas): far below what the
+  // photometric term resolves (a pixel at 10 m is ~1.4 cm and 0.08 deg on KITTI), soft enough to
+  // keep the normal equations well conditioned.
+  double rig_tie_deg = 0.001;
+  double rig_tie_m = 0.0001;
   double extrinsic_prior_deg = 3.0;
   double extrinsic_prior_m = 0.0002;
   // D is kept only when the data ask for it: its rotation's squared Mahalanobis distance from

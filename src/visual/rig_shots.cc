@@ -1,0 +1,24 @@
+#include "visual/rig_shots.h"
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+
+namespace lvba {
+
+std::vector<std::vector<size_t>> RigShotGroups(const std::vector<uint32_t>& shots, const std::vector<uint32_t>& cameras) {
+  if (shots.size() != cameras.size()) throw std::invalid_argument("RigShotGroups: one shot and one camera per image");
+  std::vector<std::vector<size_t>> groups;
+  std::map<uint32_t, size_t> group_of_shot;
+  for (size_t i = 0; i < shots.size(); ++i) {
+    auto [it, added] = group_of_shot.emplace(shots[i], groups.size());
+    if (added) groups.emplace_back();
+    groups[it->second].push_back(i);
+  }
+  for (std::vector<size_t>& group : groups) {
+    std::stable_sort(group.begin(), group.end(), [&](size_t a, size_t b) { return cameras[a] < cameras[b]; });
+  }
+  return groups;
+}
+
+}  // namespace lvba
