@@ -19,6 +19,9 @@ TEST(RigShotGroups, GroupsEachShotWithItsFirstCameraLeading) {
   EXPECT_EQ(groups[0], (std::vector<size_t>{1, 0}));
   EXPECT_EQ(groups[1], (std::vector<size_t>{2, 3}));
   EXPECT_EQ(groups[2], (std::vector<size_t>{4}));
+  // Shot 1 lost camera 1's image: its images stay single.
+  const std::vector<std::vector<size_t>> dropped = RigShotGroups({0, 0, 1, 1, 2}, {2, 1, 2, 3, 1});
+  EXPECT_EQ(dropped, (std::vector<std::vector<size_t>>{{1, 0}, {2}, {3}, {4}}));
   // One camera: every image its own shot.
   EXPECT_EQ(RigShotGroups({0, 1, 2}, {1, 1, 1}).size(), 3u);
   EXPECT_THROW(RigShotGroups({0, 1}, {1}), std::invalid_argument);

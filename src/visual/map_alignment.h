@@ -7,8 +7,9 @@
 // inconsistency: each map voxel takes the mean radiance I / eps of the scan points in it, each
 // point coloured through its scan's nearest image (as the judge colours), *leaving out the image
 // being aligned* (so an image is never pulled towards its own colours), and each image's pose
-// alone is moved by Levenberg-Marquardt to minimise the Huber cost of I_i(Pi(T_i p)) - eps_i r over
-// the voxels it sees (the nearest one per pixel). Colours are recomputed between rounds, coarse to
+// alone (a rigid rig: each shot's, its images at fixed relative poses) is moved by
+// Levenberg-Marquardt to minimise the Huber cost of I_i(Pi(T_i p)) - eps_i r over the voxels it
+// sees (the nearest one per pixel). Colours are recomputed between rounds, coarse to
 // fine over Gaussian blur levels. The LiDAR map is fixed, so it anchors every pose: there is no
 // gauge to hold. Exposures are not changed.
 

@@ -15,10 +15,17 @@ std::vector<std::vector<size_t>> RigShotGroups(const std::vector<uint32_t>& shot
     if (added) groups.emplace_back();
     groups[it->second].push_back(i);
   }
+  const uint32_t first = cameras.empty() ? 0 : *std::min_element(cameras.begin(), cameras.end());
+  std::vector<std::vector<size_t>> led;
   for (std::vector<size_t>& group : groups) {
     std::stable_sort(group.begin(), group.end(), [&](size_t a, size_t b) { return cameras[a] < cameras[b]; });
+    if (cameras[group[0]] == first) {
+      led.push_back(std::move(group));
+    } else {
+      for (size_t i : group) led.push_back({i});
+    }
   }
-  return groups;
+  return led;
 }
 
 }  // namespace lvba

@@ -11,8 +11,10 @@
 namespace lvba {
 
 // Groups of positions into `shots` / `cameras` (per image: its shot, its camera's rig index or
-// id), each group one shot's images with its lowest camera first, groups in order of their first
-// image. A single camera gives one group per image.
+// id), each group one shot's images with the rig's first camera (the lowest) leading, groups in
+// order of their first image. A shot without an image of the first camera (a dropped frame) is
+// left as single images: D and the other cameras' rig corrections are relative to that camera.
+// A single camera gives one group per image.
 std::vector<std::vector<size_t>> RigShotGroups(const std::vector<uint32_t>& shots, const std::vector<uint32_t>& cameras);
 
 }  // namespace lvba
