@@ -74,6 +74,34 @@ TEST(ChunkPlan, ChunksOverlapCoverEveryFrameAndFoldAShortTail) {
   EXPECT_THROW(PlanChunks(FramesNamed(20), o), OptionError);
 }
 
+// A rig: chunks count shots and hold all of their images, and an overlap's owner boundary never
+// falls inside a shot.
+TEST(ChunkPlan, ARigsChunksHoldWholeShots) {
+  Dataset d = FramesNamed(20);  // 10 shots of 2 images
+  d.rig.cameras.resize(2);
+  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
+    d.camera_frames[i].shot = static_cast<uint32_t>(i / 2);
+    d.camera_frames[i].camera = static_cast<uint32_t>(i % 2);
+  }
+  ChunkPlanOptions o;
+  o.chunk_frames = 5, o.overlap_frames = 3;  // shots [0, 5), [2, 7), [4, 9), [6, 10)
+  const ChunkPlan plan = PlanChunks(d, o);
+  ASSERT_EQ(plan.chunks.size(), 4u);
+  EXPECT_EQ(plan.chunks[1].first, 4u);
+  EXPECT_EQ(plan.chunks[1].last, 14u);
+  EXPECT_EQ(plan.chunks[3].first, 12u);
+  EXPECT_EQ(plan.chunks[3].last, 20u);
+  std::vector<uint32_t> shots;
+  for (const CameraFrame& f : d.camera_frames) shots.push_back(f.shot);
+  const std::vector<size_t> owner = FrameOwners(plan, shots);
+  for (size_t i = 0; i < owner.size(); i += 2) EXPECT_EQ(owner[i], owner[i + 1]) << "shot " << i / 2;
+  EXPECT_EQ(owner[6], 0u);  // the middle of overlap [4, 10) is frame 7, inside shot 3: it stays
+  EXPECT_EQ(owner[8], 1u);
+  // A shot whose images are not contiguous in time cannot be chunked.
+  std::swap(d.camera_frames[3].shot, d.camera_frames[5].shot);
+  EXPECT_THROW(PlanChunks(d, o), FormatError);
+}
+
 TEST(ChunkPlan, WrittenPlanReadsBackAndBadPlansNameTheFile) {
   testing::TempDir dir;
   ChunkPlanOptions o;

@@ -23,12 +23,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Centre distances of each shot's pair in a run's model (shots 0-7).
-std::vector<double> Baselines(const Reconstruction& model) {
+// Centre distances of each shot's pair in a run's model (shots 0 to shots - 1).
+std::vector<double> Baselines(const Reconstruction& model, int shots = 8) {
   std::map<std::string, const Image*> by_name;
   for (const auto& [id, image] : model.Images()) by_name[image.name] = &image;
   std::vector<double> baselines;
-  for (int k = 0; k < 8; ++k) {
+  for (int k = 0; k < shots; ++k) {
     char name[32];
     std::snprintf(name, sizeof(name), "%010d.png", k);
     const Image* left = by_name.at(std::string("image_02/") + name);
@@ -95,6 +95,25 @@ TEST(KittiRig, StereoPairGivesOneModelWithTwoCamerasAndEachCameraGains) {
                                         " --config " + dir / "free.yaml --out " + dir / "free");
   ASSERT_EQ(free.exit_code, 0) << free.output;
   for (double b : Baselines(ReadModel(dir / "free/sparse/0"))) EXPECT_NEAR(b, 0.533, 0.03);
+}
+
+// Chunked: chunks count shots (8 with 4 shared), each shot's two images come from one chunk, so
+// the merged rig is as rigid as each chunk's.
+TEST(KittiRig, ChunkedRunKeepsEveryShotWhole) {
+  ASSERT_TRUE(fs::is_directory(testing::KittiRawDrive())) << "set LVBA_DATA_DIR";
+  testing::TempDir dir;
+  const std::string out = dir / "out";
+  const auto r = testing::RunCommand(std::string(LVBA_BINARY) + " run --dataset " + testing::KittiRawDrive() +
+                                     " --cameras 2,3 --frames 0:12 --no-keyframes --chunk 8 --overlap 4 --no-eval" +
+                                     " --no-trainer-outputs --quiet --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Reconstruction model = ReadModel(out + "/sparse/0");
+  EXPECT_EQ(model.Cameras().size(), 2u);
+  ASSERT_EQ(model.Images().size(), 24u);
+  const std::vector<double> baselines = Baselines(model, 12);
+  const auto [shortest, longest] = std::minmax_element(baselines.begin(), baselines.end());
+  EXPECT_NEAR(*shortest, 0.533, 0.005);
+  EXPECT_LT(*longest - *shortest, 0.0005);
 }
 
 }  // namespace

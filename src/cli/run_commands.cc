@@ -73,6 +73,11 @@ std::vector<std::string> ChildArgs(const RunSwitches& s, const DatasetArgs& data
     args.insert(args.end(), {"--initial-poses", std::filesystem::absolute(data.load.initial_poses).string()});
   }
   if (!data.perturb_cameras.empty()) args.insert(args.end(), {"--perturb-cameras", data.perturb_cameras});
+  if (data.load.kitti_cameras != DatasetLoadOptions().kitti_cameras) {
+    std::string cameras;
+    for (int c : data.load.kitti_cameras) cameras += (cameras.empty() ? "" : ",") + std::to_string(c);
+    args.insert(args.end(), {"--cameras", cameras});
+  }
   const std::vector<std::string> rosbag = RosbagArgs(data.load.rosbag);
   args.insert(args.end(), rosbag.begin(), rosbag.end());
   return args;
@@ -190,8 +195,8 @@ void AddRun(CLI::App* app) {
   cmd->add_option("--out", opt->out, "output folder (replaced atomically on success)")->required();
   AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->add_option("--chunk", opt->chunk,
-                  "long recordings: solve overlapping chunks of this many camera frames as separate processes, then "
-                  "merge (0: one problem)")
+                  "long recordings: solve overlapping chunks of this many shots (camera frames; a rig's whole shots) as "
+                  "separate processes, then merge (0: one problem)")
       ->capture_default_str();
   cmd->add_option("--overlap", opt->chunked.plan.overlap_frames, "frames shared by consecutive chunks")
       ->capture_default_str();
@@ -286,7 +291,8 @@ void AddChunkPlan(CLI::App* app) {
   };
   auto opt = std::make_shared<Options>();
   AddDatasetOptions(cmd, &opt->data);
-  cmd->add_option("--chunk", opt->plan.chunk_frames, "camera frames per chunk")->capture_default_str();
+  cmd->add_option("--chunk", opt->plan.chunk_frames, "shots per chunk (camera frames; a rig's whole shots)")
+      ->capture_default_str();
   cmd->add_option("--overlap", opt->plan.overlap_frames, "frames shared by consecutive chunks")->capture_default_str();
   cmd->add_option("--out", opt->out, "plan folder (replaced atomically; the chunk runs go inside it)")->required();
   AddOverwriteFlag(cmd, &opt->overwrite);

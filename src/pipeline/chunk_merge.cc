@@ -75,7 +75,11 @@ MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vec
     }
   }
   if (run_dirs.size() != plan.chunks.size()) throw OptionError("one run folder per chunk is needed");
-  const std::vector<size_t> owner = FrameOwners(plan);
+  std::vector<uint32_t> shots;
+  if (d.rig.cameras.size() > 1) {
+    for (const CameraFrame& f : d.camera_frames) shots.push_back(f.shot);
+  }
+  const std::vector<size_t> owner = FrameOwners(plan, shots);
 
   MergedChunks merged;
   merged.world_from_cam.resize(n);

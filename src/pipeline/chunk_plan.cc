@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -23,28 +25,41 @@ std::string ChunkPlanOptions::Check() const {
 ChunkPlan PlanChunks(const Dataset& dataset, const ChunkPlanOptions& options) {
   const std::string problem = options.Check();
   if (!problem.empty()) throw OptionError(problem);
-  if (dataset.rig.cameras.size() > 1) {
-    // Chunks count images and the merge aligns one camera's track; a rig's shots would split.
-    throw OptionError("chunked runs take a one-camera rig; this one has " + std::to_string(dataset.rig.cameras.size()) +
-                      " cameras (run it whole, or one camera at a time)");
-  }
   ChunkPlan plan;
   plan.dataset = std::filesystem::absolute(dataset.root).lexically_normal().string();
   plan.format = dataset.format;
   plan.overlap_frames = options.overlap_frames;
+  // Chunks count shots and hold whole shots, so that a rig's shot is never split (with one
+  // camera a shot is one frame). Camera frames are sorted by time, a shot's images contiguous.
   const size_t n = dataset.camera_frames.size();
+  const bool rig = dataset.rig.cameras.size() > 1;
+  std::vector<size_t> shot_start;  // camera frame index of each shot's first image
+  std::set<uint32_t> seen;
+  for (size_t i = 0; i < n; ++i) {
+    const uint32_t shot = rig ? dataset.camera_frames[i].shot : static_cast<uint32_t>(i);
+    if (i > 0 && rig && shot == dataset.camera_frames[i - 1].shot) continue;
+    if (!seen.insert(shot).second) {
+      throw FormatError(dataset.root + ": camera frame " + dataset.camera_frames[i].name + " belongs to shot " +
+                        std::to_string(shot) + ", whose other images are not next to it in time; chunk the cameras "
+                        "separately or run the recording whole");
+    }
+    shot_start.push_back(i);
+  }
+  const size_t shots = shot_start.size();
+  auto frame_of = [&](size_t shot) { return shot < shots ? shot_start[shot] : n; };
   const size_t size = static_cast<size_t>(options.chunk_frames);
   const size_t step = size - static_cast<size_t>(options.overlap_frames);
   const size_t min_last = static_cast<size_t>(options.overlap_frames) + step / 2;
-  for (size_t first = 0; first < n; first += step) {
-    const size_t last = std::min(first + size, n);
+  for (size_t first = 0; first < shots; first += step) {
+    const size_t last = std::min(first + size, shots);
     if (!plan.chunks.empty() && last - first < min_last) {
-      plan.chunks.back().last = last;  // a short tail, mostly overlap, joins the chunk before
+      plan.chunks.back().last = frame_of(last);  // a short tail, mostly overlap, joins the chunk before
     } else {
-      plan.chunks.push_back({first, last, {}});
+      plan.chunks.push_back({frame_of(first), frame_of(last), {}});
     }
-    if (last == n) break;
+    if (last == shots) break;
   }
+
   for (Chunk& c : plan.chunks) {
     for (size_t i = c.first; i < c.last; ++i) c.images.push_back(dataset.camera_frames[i].name);
   }
@@ -123,12 +138,16 @@ ChunkPlan ReadChunkPlan(const std::string& dir) {
   return plan;
 }
 
-std::vector<size_t> FrameOwners(const ChunkPlan& plan) {
-  std::vector<size_t> owner(plan.chunks.back().last, 0);
+std::vector<size_t> FrameOwners(const ChunkPlan& plan, const std::vector<uint32_t>& shots) {
+  const size_t n = plan.chunks.back().last;
+  if (!shots.empty() && shots.size() != n) throw std::invalid_argument("FrameOwners: one shot per planned camera frame");
+  std::vector<size_t> owner(n, 0);
   for (size_t k = 0; k < plan.chunks.size(); ++k) {
     const Chunk& c = plan.chunks[k];
-    // Frames before the middle of the overlap with the previous chunk stay with that chunk.
-    const size_t from = k == 0 ? c.first : (c.first + plan.chunks[k - 1].last + 1) / 2;
+    // Frames before the middle of the overlap with the previous chunk stay with that chunk, and
+    // so does the rest of a shot the middle falls into.
+    size_t from = k == 0 ? c.first : (c.first + plan.chunks[k - 1].last + 1) / 2;
+    while (!shots.empty() && from > c.first && from < n && shots[from] == shots[from - 1]) ++from;
     for (size_t i = from; i < c.last; ++i) owner[i] = k;
   }
   return owner;

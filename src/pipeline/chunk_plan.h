@@ -7,8 +7,10 @@
 //
 //   frames 0..K-1, chunk N, overlap M: chunk k covers [k (N - M), k (N - M) + N), clipped at K;
 //   a last chunk shorter than M + (N - M) / 2 is folded into the one before, so that no chunk is
-//   mostly overlap.
+//   mostly overlap. A rig of several cameras counts shots instead of frames: a chunk holds every
+//   image of its shots, so no shot is split.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,8 +19,10 @@
 namespace lvba {
 
 struct ChunkPlanOptions {
-  int chunk_frames = 100;   // camera frames per chunk
-  int overlap_frames = 10;  // frames shared by consecutive chunks
+  // Shots per chunk and shared by consecutive chunks: camera frames with one camera; a rig's
+  // chunks hold whole shots (all its cameras' images of them).
+  int chunk_frames = 100;
+  int overlap_frames = 10;
   std::string Check() const;
 };
 
@@ -44,7 +48,8 @@ std::string ChunkRunDir(const std::string& dir, size_t chunk);
 
 // The frame owned by each chunk in the merge: in an overlap, the first half belongs to the
 // earlier chunk and the second half to the later one, so that every frame's pose comes from the
-// chunk where it has neighbours on both sides. Result: chunk index per camera frame.
-std::vector<size_t> FrameOwners(const ChunkPlan& plan);
+// chunk where it has neighbours on both sides; a rig's shot (`shots`: per camera frame, empty for
+// one camera) has one owner. Result: chunk index per camera frame.
+std::vector<size_t> FrameOwners(const ChunkPlan& plan, const std::vector<uint32_t>& shots = {});
 
 }  // namespace lvba
