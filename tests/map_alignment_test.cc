@@ -72,9 +72,6 @@ TEST(MapAlignment, OptionsCheck) {
   o = MapAlignmentOptions();
   o.huber = 0;
   EXPECT_NE(o.Check(), "");
-  o = MapAlignmentOptions();
-  o.min_samples = 0;
-  EXPECT_NE(o.Check(), "");
 }
 
 }  // namespace

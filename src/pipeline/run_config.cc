@@ -106,8 +106,6 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
        &o->alignment.hold_mean_translation},
       {"alignment.hold_window", "over each image's window of this many images (0: all)", &o->alignment.hold_window},
       {"alignment.min_voxels", "an image seeing fewer map voxels keeps its pose", &o->alignment.min_voxels},
-      {"alignment.min_samples", "pixels an image is sampled at, at least (a blurred level every 2 sigma pixels otherwise)",
-       &o->alignment.min_samples},
       {"alignment.max_translation", "an image moved farther is put back (m)", &o->alignment.max_translation},
       {"alignment.max_rotation_deg", "an image turned farther is put back (deg)", &o->alignment.max_rotation_deg},
       // Colorize-and-render evaluation (Sec. III-B).

@@ -263,15 +263,12 @@ ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignment
   out.visible.assign(m, 0), out.cost_before.assign(m, 0), out.cost_after.assign(m, 0);
   // Which voxel is nearest per pixel is decided once, at the round's start: the steps are of a
   // pixel or less, and a fixed set keeps the LM's costs comparable.
-  // A blurred level's neighbouring pixels repeat each other: every stride-th pixel carries the
-  // same information at a fraction of the cost, the stride two blur sigmas but keeping
-  // options.min_samples pixels of the image (measured: on KITTI's 1242 x 375 images every
-  // second pixel scores as every pixel at 60 % of the stage's time; on 320 x 240 simulated ones
-  // the same stride moves the cameras 0.37 -> 0.58 cm from the truth).
-  const Camera& leader_camera = *input.cameras[members.front().image];
-  const double pixels = double(leader_camera.width) * leader_camera.height;
-  const int stride = std::max(1, std::min(static_cast<int>(2 * blur_sigma),
-                                          static_cast<int>(std::sqrt(pixels / options.min_samples))));
+  // A blurred level's neighbouring pixels repeat each other: every stride-th pixel (stride the
+  // blur sigma, rounded down) carries the same information at a fraction of the cost. Measured,
+  // not taken: every second pixel at blur 1 on KITTI scores the same (16.2739 dB) at 60 % of the
+  // stage's time, but from a bad start the worst frame ends 2.3 cm from the unperturbed run
+  // instead of 1.5, and on the simulator's 320 x 240 images 0.58 cm from the truth instead of 0.37.
+  const int stride = std::max(1, static_cast<int>(blur_sigma));
   struct Active {
     const ShotMember* member;
     size_t index;
@@ -428,7 +425,6 @@ std::string MapAlignmentOptions::Check() const {
   if (rounds_per_level < 1) return "alignment.rounds_per_level must be >= 1";
   if (max_iterations < 1) return "alignment.max_iterations must be >= 1";
   if (min_voxels < 1) return "alignment.min_voxels must be >= 1";
-  if (min_samples < 1) return "alignment.min_samples must be >= 1";
   if (hold_window < 0) return "alignment.hold_window must be >= 0 (0: all images)";
   if (!(huber > 0)) return "alignment.huber must be positive";
   if (!(prior_translation_m > 0) || !(prior_rotation_deg > 0)) return "alignment.prior_translation_m and prior_rotation_deg must be positive";

@@ -46,9 +46,6 @@ struct MapAlignmentOptions {
   bool hold_mean_translation = true;
   int hold_window = 0;  // images the mean is taken over (centred on each image); 0: all
   int min_voxels = 1000;       // an image seeing fewer voxels keeps its pose
-  // Pixels an image is sampled at, at least: a level blurred by sigma is sampled every 2 sigma
-  // pixels, or as densely as keeps this many (AlignShot).
-  int min_samples = 100000;
   // An image moved further than this from where the stage found it is put back (a guard, as the
   // patch BA's): its map evidence did not hold it.
   double max_translation = 0.3;    // metres
