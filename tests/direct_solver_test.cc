@@ -8,7 +8,6 @@
 #include <array>
 #include <cmath>
 #include <memory>
-#include <optional>
 #include <random>
 
 #include "geometry/rigid3.h"
