@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "pipeline/lidar_stage.h"
 #include "pipeline/visual_stage.h"
@@ -130,6 +131,12 @@ TEST_F(VisualRig, RigCorrectionTakesUpAWrongRelativeCalibration) {
   const Rigid3d e = calibrated.ba.rig_corrections.begin()->second;
   // E = cam_from_cam' takes the calibrated frame to the true one: the error's inverse.
   EXPECT_LT(RotationDifferenceDeg(e.rotation, error.rotation.inverse()), 0.05);
+  // The data ask for it: its chi-square is far above the threshold, and it was kept.
+  ASSERT_EQ(calibrated.ba.rig_correction_evidence.size(), 1u);
+  const VisualBAResult::RigCorrectionEvidence& evidence = calibrated.ba.rig_correction_evidence.begin()->second;
+  EXPECT_FALSE(evidence.held);
+  EXPECT_GT(evidence.chi2, 10 * o.extrinsic_min_chi2) << evidence.chi2;
+  EXPECT_LT(std::sqrt(evidence.covariance(1, 1)) * 180 / M_PI, 0.05);  // a sigma well below the 0.3 deg found
   const Errors left = MedianErrors(calibrated, wrong, 0), all = MedianErrors(calibrated, wrong);
   EXPECT_LT(all.translation_m, 0.01);
   EXPECT_LT(all.rotation_deg, 0.05);
@@ -137,6 +144,29 @@ TEST_F(VisualRig, RigCorrectionTakesUpAWrongRelativeCalibration) {
   const VisualStageResult held = RunVisualStage(wrong, lidar, o);
   const Errors held_left = MedianErrors(held, wrong, 0);
   EXPECT_GT(held_left.rotation_deg, left.rotation_deg + 0.02) << left.rotation_deg << " " << held_left.rotation_deg;
+}
+
+// An E the data do not ask for (here: a threshold no chi-square reaches) is held at identity as D
+// is, and every right image then follows its left one at exactly the calibrated relative pose.
+TEST_F(VisualRig, AnInsignificantRigCorrectionIsHeld) {
+  VisualBAOptions o;
+  o.rig_rigid = true;
+  o.pyramid_levels = 1;
+  o.outer_iterations = 1;
+  o.extrinsic_min_chi2 = 1e12;
+  const VisualStageResult r = RunVisualStage(*stereo_, *lidar_, o);
+  ASSERT_EQ(r.ba.rig_correction_evidence.size(), 1u);
+  const VisualBAResult::RigCorrectionEvidence& evidence = r.ba.rig_correction_evidence.begin()->second;
+  EXPECT_TRUE(evidence.held);
+  EXPECT_GT(RotationDifferenceDeg(evidence.estimated.rotation, Eigen::Quaterniond::Identity()), 0);
+  EXPECT_LT(RotationDifferenceDeg(r.ba.rig_corrections.begin()->second.rotation, Eigen::Quaterniond::Identity()), 1e-9);
+  EXPECT_TRUE(r.ba.correction_held);  // D too, by the same threshold
+  const Rigid3d calibrated = CalibratedLeftFromRight();
+  for (size_t i = 1; i < stereo_->camera_frames.size(); i += 2) {
+    const Rigid3d left_from_right = r.world_from_cam[i - 1].Inverse() * r.world_from_cam[i];
+    EXPECT_LT(TranslationDifference(left_from_right, calibrated), 1e-9) << i;
+    EXPECT_LT(RotationDifferenceDeg(left_from_right.rotation, calibrated.rotation), 1e-6) << i;
+  }
 }
 
 TEST_F(VisualRig, FreeImagesAreEachRefined) {

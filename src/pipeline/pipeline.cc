@@ -102,22 +102,19 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
                   result.extrinsic_correction.translation.norm(), result.extrinsic_correction_chi2,
                   result.extrinsic_correction_held ? ": not significant, held at identity" : "");
     log.Info(line);
-    // What takes D out of each camera's images (world_from_cam * it): D in the camera's own frame,
-    // for a rigid rig's other cameras D carried from the first camera's frame past E.
-    std::vector<Rigid3d> without_d(d.rig.cameras.size(), result.extrinsic_correction);
-    for (size_t k = 1; k < d.rig.cameras.size(); ++k) {
-      const RigCamera& c = d.rig.cameras[k];
-      auto e = visual->ba.rig_corrections.find(c.camera.camera_id);
-      if (e == visual->ba.rig_corrections.end()) continue;
-      // This camera's own correction: E after D carried from the first camera's frame.
-      const Rigid3d cam_from_first = c.lidar_from_cam.Inverse() * d.rig.cameras[0].lidar_from_cam;
-      const Rigid3d own = e->second * cam_from_first * result.extrinsic_correction * cam_from_first.Inverse();
-      result.rig_corrections.push_back({c.name, e->second, c.lidar_from_cam * own.Inverse()});
-      without_d[k] = own * e->second.Inverse();
-      const Eigen::Vector3d centre = -(e->second.rotation.inverse() * e->second.translation);
-      std::snprintf(line, sizeof(line), "visual ba: rig correction of %s: %.3f deg, centre moved (%.4f, %.4f, %.4f) m",
-                    c.name.c_str(), RotationDifferenceDeg(e->second.rotation, Eigen::Quaterniond::Identity()),
-                    centre.x(), centre.y(), centre.z());
+    const CameraCorrections corrections = RigCameraCorrections(d.rig, visual->ba);
+    for (const auto& [camera, e] : visual->ba.rig_corrections) {
+      const size_t k = camera - 1;  // camera ids are rig indices + 1
+      RunResult::RigCorrection c{d.rig.cameras[k].name, e, d.rig.cameras[k].lidar_from_cam * corrections.own[k].Inverse(), {}};
+      auto evidence = visual->ba.rig_correction_evidence.find(camera);
+      if (evidence != visual->ba.rig_correction_evidence.end()) c.evidence = evidence->second;
+      result.rig_corrections.push_back(c);
+      const Eigen::Vector3d centre = -(e.rotation.inverse() * e.translation);
+      std::snprintf(line, sizeof(line),
+                    "visual ba: rig correction of %s: %.3f deg, centre moved (%.4f, %.4f, %.4f) m (chi-square %.1f%s)",
+                    c.camera.c_str(), RotationDifferenceDeg(e.rotation, Eigen::Quaterniond::Identity()), centre.x(),
+                    centre.y(), centre.z(), c.evidence ? c.evidence->chi2 : 0.0,
+                    c.evidence && c.evidence->held ? ": not significant, held at identity" : "");
       log.Info(line);
     }
     // It does not run when the patch BA found nothing to optimise: a scene without two views of
@@ -146,7 +143,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
                                    with_panels("final"), "final", &log);
       if (options.visual.estimate_extrinsic_correction && !result.extrinsic_correction_held) {
         std::vector<Rigid3d> without = result.world_from_cam;
-        for (size_t i = 0; i < without.size(); ++i) without[i] = without[i] * without_d[d.camera_frames[i].camera];
+        for (size_t i = 0; i < without.size(); ++i) without[i] = without[i] * corrections.without_d[d.camera_frames[i].camera];
         result.final_without_correction = EvaluatePoses(d, result.world_from_lidar, without, result.exposures,
                                                         options.evaluation, "final without D", &log);
       }

@@ -14,6 +14,7 @@
 #include "pipeline/run_options.h"
 #include "pipeline/run_outputs.h"
 #include "pipeline/run_steps.h"
+#include "visual/visual_ba.h"
 
 namespace lvba {
 
@@ -50,6 +51,7 @@ struct RunResult {
   struct RigCorrection {
     std::string camera;
     Rigid3d correction, refined_lidar_from_cam;
+    std::optional<VisualBAResult::RigCorrectionEvidence> evidence;  // the patch BA's last solve
   };
   std::vector<RigCorrection> rig_corrections;
   std::vector<StageTiming> timings;

@@ -95,6 +95,16 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
          {"rotation_deg", RotationDifferenceDeg(c.correction.rotation, Eigen::Quaterniond::Identity())},
          {"centre_moved_m", {centre.x(), centre.y(), centre.z()}},
          {"refined_lidar_from_cam_row_major", std::vector<double>(rows.data(), rows.data() + 16)}});
+    if (c.evidence) {
+      // As D's: one sigma per camera axis of E's rotation, E as estimated, its chi-square.
+      nlohmann::json& out = j["rig_corrections"].back();
+      const Eigen::AngleAxisd e(c.evidence->estimated.rotation);
+      const Eigen::Vector3d phi = e.angle() * e.axis() * 180 / M_PI;
+      for (int k = 0; k < 3; ++k) out["rotation_sigma_deg"].push_back(std::sqrt(c.evidence->covariance(k, k)) * 180 / M_PI);
+      out["estimated_rotation_vector_deg"] = {phi.x(), phi.y(), phi.z()};
+      out["chi2"] = c.evidence->chi2;
+      out["held"] = c.evidence->held;
+    }
   }
   if (r.final_without_correction) {
     j["extrinsic_correction"]["final_without_correction"] = Evaluation(r.final_without_correction)["summary"];

@@ -57,6 +57,21 @@ std::vector<Rigid3d> LidarCameraPriors(const Dataset& dataset, const std::vector
   return priors;
 }
 
+CameraCorrections RigCameraCorrections(const Rig& rig, const VisualBAResult& ba) {
+  const Rigid3d& d = ba.prior_correction;
+  CameraCorrections out;
+  out.own.assign(rig.cameras.size(), d);
+  out.without_d.assign(rig.cameras.size(), d);
+  for (size_t k = 1; k < rig.cameras.size(); ++k) {
+    auto e = ba.rig_corrections.find(rig.cameras[k].camera.camera_id);
+    if (e == ba.rig_corrections.end()) continue;  // images free: each carries D in its own frame
+    const Rigid3d cam_from_first = rig.cameras[k].lidar_from_cam.Inverse() * rig.cameras[0].lidar_from_cam;
+    out.own[k] = e->second * cam_from_first * d * cam_from_first.Inverse();
+    out.without_d[k] = out.own[k] * e->second.Inverse();
+  }
+  return out;
+}
+
 VisualStageResult RunVisualStage(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options) {
   const std::string problem = options.Check();
   if (!problem.empty()) throw OptionError(problem);

@@ -26,6 +26,16 @@ VisualFrames LoadVisualFrames(const Dataset& dataset, const LidarStageResult& li
 // LiDAR frame) interpolated at the image time, times its camera's lidar_from_cam; cam_from_world.
 std::vector<Rigid3d> LidarCameraPriors(const Dataset& dataset, const std::vector<Rigid3d>& world_from_lidar);
 
+// What the visual BA's corrections are for each rig camera (index as in the rig): its own
+// correction cam_from_cam' (lidar_from_cam' = lidar_from_cam * own^-1): D for the first camera,
+// for a rigid rig's others their E after D carried from the first camera's frame; and the
+// transform that takes D out of its images (world_from_cam * without_d) and keeps E (the rig's
+// relative calibration).
+struct CameraCorrections {
+  std::vector<Rigid3d> own, without_d;
+};
+CameraCorrections RigCameraCorrections(const Rig& rig, const VisualBAResult& ba);
+
 VisualStageResult RunVisualStage(const Dataset& dataset, const LidarStageResult& lidar, const VisualBAOptions& options);
 
 }  // namespace lvba

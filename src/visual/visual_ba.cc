@@ -353,6 +353,12 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(Reconstruction* rec) const {
     const Eigen::MatrixXd covariance = problem.TangentCovariance(correction.data());
     if (covariance.rows() == 6) report.correction_covariance = covariance;
   }
+  if (config_.correction_covariance) {
+    for (auto& [camera, e] : rig_corrections) {
+      const Eigen::MatrixXd covariance = problem.TangentCovariance(e.data());
+      if (covariance.rows() == 6) report.rig_correction_covariances[camera] = covariance;
+    }
+  }
   SetPointErrors(pairs, blocks, make_cost, report.noise.sigma, poses, exposures, rec);
   report.prior_correction = BlockToPose(correction.data());
   for (const auto& [camera, e] : rig_corrections) report.rig_corrections[camera] = BlockToPose(e.data());
@@ -443,6 +449,10 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
       result.final_cost = report.final_cost;
       result.noise = report.noise;
       result.correction_covariance = report.correction_covariance;
+      result.rig_correction_evidence.clear();
+      for (const auto& [camera, covariance] : report.rig_correction_covariances) {
+        result.rig_correction_evidence[camera].covariance = covariance;
+      }
       result.iterations += report.iterations;
       result.local_points = points.size();
       result.global_points = std::count_if(points.begin(), points.end(), [](const ScenePoint& p) { return p.global; });
@@ -464,26 +474,43 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
   } else {
     for (size_t i = 0; i < n; ++i) groups.push_back({i});
   }
-  if (result.correction_covariance) {
-    const Eigen::Matrix3d rotation_covariance = result.correction_covariance->topLeftCorner<3, 3>();
-    const Eigen::AngleAxisd d(result.prior_correction.rotation);
+  // D and each E are kept only when the data ask for them (chi-square of the rotation, 3 dof).
+  auto rotation_chi2 = [](const Rigid3d& correction, const Eigen::Matrix<double, 6, 6>& covariance) {
+    const Eigen::AngleAxisd d(correction.rotation);
     const Eigen::Vector3d phi = d.angle() * d.axis();
-    result.correction_chi2 = phi.dot(rotation_covariance.ldlt().solve(phi));
+    return phi.dot(covariance.topLeftCorner<3, 3>().ldlt().solve(phi));
+  };
+  bool followers_moved = false;
+  for (auto& [camera, evidence] : result.rig_correction_evidence) {
+    evidence.estimated = result.rig_corrections.at(camera);
+    evidence.chi2 = rotation_chi2(evidence.estimated, evidence.covariance);
+    if (evidence.chi2 < options.extrinsic_min_chi2) {
+      result.rig_corrections[camera] = Rigid3d();
+      evidence.held = true;
+      followers_moved = true;
+    }
+  }
+  if (result.correction_covariance) {
+    result.correction_chi2 = rotation_chi2(result.prior_correction, *result.correction_covariance);
     result.estimated_correction = result.prior_correction;
     if (result.correction_chi2 < options.extrinsic_min_chi2) {
       const Rigid3d undo = result.prior_correction.Inverse();
       for (Rigid3d& pose : result.cam_from_world) pose = undo * pose;
-      // D acts in a rigid shot's leader frame: its other images follow their leader again.
-      for (const std::vector<size_t>& group : groups) {
-        for (size_t k = 1; k < group.size(); ++k) {
-          const size_t i = group[k], leader = group[0];
-          auto e = result.rig_corrections.find(frames.CameraOf(i).camera_id);
-          const Rigid3d rig = e == result.rig_corrections.end() ? Rigid3d() : e->second;
-          result.cam_from_world[i] = rig * priors[i] * priors[leader].Inverse() * result.cam_from_world[leader];
-        }
-      }
       result.prior_correction = Rigid3d();
       result.correction_held = true;
+      followers_moved = true;
+    }
+  }
+  if (followers_moved) {
+    // D acts in a rigid shot's leader frame and E between leader and follower: the other images
+    // of a shot follow their leader again.
+    for (const std::vector<size_t>& group : groups) {
+      for (size_t k = 1; k < group.size(); ++k) {
+        const size_t i = group[k], leader = group[0];
+        auto e = result.rig_corrections.find(frames.CameraOf(i).camera_id);
+        const Rigid3d rig = e == result.rig_corrections.end() ? Rigid3d() : e->second;
+        result.cam_from_world[i] = rig * priors[i] * priors[leader].Inverse() * result.cam_from_world[leader];
+      }
     }
   }
   // Guards: implausible motion or too few residuals keep the input pose.

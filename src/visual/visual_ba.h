@@ -36,7 +36,8 @@ struct VisualBAConfig {
   std::set<image_t> images;
   std::set<image_t> constant_poses;
   std::set<image_t> constant_exposures;
-  // Also compute D's covariance after the solve (one more factorisation: the last solve only).
+  // Also compute the covariances of D and of the rig corrections E after the solve (one more
+  // factorisation each: the last solve only).
   bool correction_covariance = false;
   // What the problem is built from besides the reconstruction (COLMAP keeps its observations in
   // the reconstruction; ours are image pyramids): the frames and the pyramid level solved, each
@@ -64,6 +65,8 @@ struct AdjusterReport {
   std::optional<Eigen::Matrix<double, 6, 6>> correction_covariance;
   Rigid3d prior_correction;  // D at the solution
   std::map<camera_t, Rigid3d> rig_corrections;  // E per follower camera at the solution
+  // Of each E's tangent, when the config asked for the covariances (as correction_covariance).
+  std::map<camera_t, Eigen::Matrix<double, 6, 6>> rig_correction_covariances;
 };
 
 class PhotometricBundleAdjuster {
@@ -91,6 +94,16 @@ struct VisualBAResult {
   // A rigid rig's corrections E of its follower cameras (cam_from_cam' relative to the shot's
   // leader through their calibration; pose_prior.h's MakeRigTieCost).
   std::map<camera_t, Rigid3d> rig_corrections;
+  // Each E's evidence, tested as D's (extrinsic_min_chi2 on its rotation): E as solved, its
+  // covariance, chi-square, and whether it was held at identity (its camera's images then follow
+  // their leaders through the calibration alone).
+  struct RigCorrectionEvidence {
+    Rigid3d estimated;
+    Eigen::Matrix<double, 6, 6> covariance;
+    double chi2 = 0;
+    bool held = false;
+  };
+  std::map<camera_t, RigCorrectionEvidence> rig_correction_evidence;
   Reconstruction scene;                 // the last level's scene points as points3D
   size_t local_points = 0, global_points = 0, residual_blocks = 0;
   int iterations = 0;
