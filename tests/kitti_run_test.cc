@@ -1,7 +1,8 @@
 // `lvba run` on the real KITTI raw sample (frames 0-19; bench/ runs all 51): every output is
 // written and the colorize-and-render PSNR/SSIM after the pipeline are higher than with the OXTS
 // poses it started from, and the visual BA raises both over the LiDAR BA's; then the visual BA's
-// gain split into its exposure part and its pose part (bench/pose_gain.sh on all 51 frames).
+// gain split into its exposure part and its pose part (bench/pose_gain.sh on all 51 frames); and
+// from cameras 0.1 m / 1 deg off the run ends where the clean run does (bench/bad_start.sh).
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include <fstream>
 
 #include "colmap_io/model_io.h"
+#include "geometry/timed_pose.h"
 #include "support/data_dir.h"
 #include "support/run_command.h"
 #include "support/temp_dir.h"
@@ -59,6 +61,37 @@ TEST(KittiRun, EndToEndImprovesOnTheOxtsPoses) {
   EXPECT_GT(exposure_part, 0.4) << lidar_cameras;
   EXPECT_GT(pose_part, 0.04) << lidar_cameras;
   EXPECT_GT(m["final"]["psnr"].get<double>(), m["before_map_alignment"]["psnr"].get<double>() + 0.08)
+      << report["metrics"].dump();
+}
+
+// Issue 16's robust start on a real drive: every camera 0.1 m / 1 deg off (the simulator's noise
+// model through --perturb-cameras, LiDAR poses untouched). No guard fires and every frame ends
+// within 2 cm / 0.05 deg of the run from the dataset's cameras. Measured on frames 0-7: 0.06 cm
+// and 0.001 deg at worst (both runs hold D); on all 51 frames the runs decide D differently and
+// the worst frame ends 1.5 cm / 0.18 deg apart (docs/method.md, results).
+TEST(KittiRun, FromABadStartTheCamerasEndWhereTheCleanRunsDo) {
+  ASSERT_TRUE(fs::is_directory(testing::KittiRawDrive())) << "set LVBA_DATA_DIR";
+  testing::TempDir dir;
+  const std::string run = std::string(LVBA_BINARY) + " run --dataset " + testing::KittiRawDrive() +
+                          " --frames 0:8 --no-keyframes --quiet";
+  const auto clean = testing::RunCommand(run + " --no-eval --out " + dir / "clean");
+  ASSERT_EQ(clean.exit_code, 0) << clean.output;
+  const auto bad = testing::RunCommand(run + " --perturb-cameras 0.1,1 --out " + dir / "bad");
+  ASSERT_EQ(bad.exit_code, 0) << bad.output;
+  std::ifstream f(dir / "bad/report.json");
+  const nlohmann::json report = nlohmann::json::parse(f);
+  EXPECT_TRUE(report["guards"]["visual_frames_kept_at_input"].empty()) << report["guards"].dump();
+  EXPECT_TRUE(report["map_alignment"]["images_kept_at_input"].empty()) << report["map_alignment"].dump();
+  const std::vector<TimedPose> a = ReadTumFile(dir / "clean/poses/camera_poses.txt");
+  const std::vector<TimedPose> b = ReadTumFile(dir / "bad/poses/camera_poses.txt");
+  ASSERT_EQ(a.size(), 8u);
+  ASSERT_EQ(b.size(), a.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_LT(TranslationDifference(a[i].world_from_sensor, b[i].world_from_sensor), 0.02) << i;
+    EXPECT_LT(RotationDifferenceDeg(a[i].world_from_sensor.rotation, b[i].world_from_sensor.rotation), 0.05) << i;
+  }
+  // The start was that far off: it scored far below where the run ended.
+  EXPECT_LT(report["metrics"]["initial"]["psnr"].get<double>(), report["metrics"]["final"]["psnr"].get<double>() - 3)
       << report["metrics"].dump();
 }
 
