@@ -103,10 +103,13 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
                   result.extrinsic_correction_held ? ": not significant, held at identity" : "");
     log.Info(line);
     const CameraCorrections corrections = RigCameraCorrections(d.rig, visual->ba);
-    for (const auto& [camera, e] : visual->ba.rig_corrections) {
-      const size_t k = camera - 1;  // camera ids are rig indices + 1
-      RunResult::RigCorrection c{d.rig.cameras[k].name, e, d.rig.cameras[k].lidar_from_cam * corrections.own[k].Inverse(), {}};
-      auto evidence = visual->ba.rig_correction_evidence.find(camera);
+    for (size_t k = 1; k < d.rig.cameras.size(); ++k) {
+      const RigCamera& camera = d.rig.cameras[k];
+      auto found = visual->ba.rig_corrections.find(camera.camera.camera_id);
+      if (found == visual->ba.rig_corrections.end()) continue;  // images free: no E
+      const Rigid3d& e = found->second;
+      RunResult::RigCorrection c{camera.name, e, camera.lidar_from_cam * corrections.own[k].Inverse(), {}};
+      auto evidence = visual->ba.rig_correction_evidence.find(camera.camera.camera_id);
       if (evidence != visual->ba.rig_correction_evidence.end()) c.evidence = evidence->second;
       result.rig_corrections.push_back(c);
       const Eigen::Vector3d centre = -(e.rotation.inverse() * e.translation);

@@ -75,17 +75,23 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
       {"rotation_deg", RotationDifferenceDeg(r.extrinsic_correction.rotation, Eigen::Quaterniond::Identity())},
       {"translation_m", r.extrinsic_correction.translation.norm()},
       {"refined_lidar_from_cam_row_major", refined_rows}};
-  if (r.extrinsic_correction_covariance) {
-    // One sigma per camera axis (x right, y down, z forward) of D's rotation.
+  // A correction's evidence (D's, each E's): one sigma per camera axis (x right, y down, z
+  // forward) of its rotation, the rotation as estimated (also when then held at identity), its
+  // chi-square from identity and whether it was held.
+  auto add_evidence = [](const Rigid3d& estimated, const Eigen::Matrix<double, 6, 6>& covariance, double chi2, bool held,
+                         nlohmann::json* out) {
     nlohmann::json sigma = nlohmann::json::array();
-    for (int k = 0; k < 3; ++k) sigma.push_back(std::sqrt((*r.extrinsic_correction_covariance)(k, k)) * 180 / M_PI);
-    // As estimated, also when it was then held at identity.
-    const Eigen::AngleAxisd d(r.extrinsic_correction_estimated.rotation);
-    const Eigen::Vector3d phi = d.angle() * d.axis() * 180 / M_PI;
-    j["extrinsic_correction"]["estimated_rotation_vector_deg"] = {phi.x(), phi.y(), phi.z()};
-    j["extrinsic_correction"]["rotation_sigma_deg"] = sigma;
-    j["extrinsic_correction"]["chi2"] = r.extrinsic_correction_chi2;
-    j["extrinsic_correction"]["held"] = r.extrinsic_correction_held;
+    for (int k = 0; k < 3; ++k) sigma.push_back(std::sqrt(covariance(k, k)) * 180 / M_PI);
+    const Eigen::AngleAxisd e(estimated.rotation);
+    const Eigen::Vector3d phi = e.angle() * e.axis() * 180 / M_PI;
+    (*out)["estimated_rotation_vector_deg"] = {phi.x(), phi.y(), phi.z()};
+    (*out)["rotation_sigma_deg"] = sigma;
+    (*out)["chi2"] = chi2;
+    (*out)["held"] = held;
+  };
+  if (r.extrinsic_correction_covariance) {
+    add_evidence(r.extrinsic_correction_estimated, *r.extrinsic_correction_covariance, r.extrinsic_correction_chi2,
+                 r.extrinsic_correction_held, &j["extrinsic_correction"]);
   }
   for (const RunResult::RigCorrection& c : r.rig_corrections) {
     const Eigen::Matrix4d rows = c.refined_lidar_from_cam.ToMatrix4d().transpose();
@@ -96,14 +102,8 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
          {"centre_moved_m", {centre.x(), centre.y(), centre.z()}},
          {"refined_lidar_from_cam_row_major", std::vector<double>(rows.data(), rows.data() + 16)}});
     if (c.evidence) {
-      // As D's: one sigma per camera axis of E's rotation, E as estimated, its chi-square.
-      nlohmann::json& out = j["rig_corrections"].back();
-      const Eigen::AngleAxisd e(c.evidence->estimated.rotation);
-      const Eigen::Vector3d phi = e.angle() * e.axis() * 180 / M_PI;
-      for (int k = 0; k < 3; ++k) out["rotation_sigma_deg"].push_back(std::sqrt(c.evidence->covariance(k, k)) * 180 / M_PI);
-      out["estimated_rotation_vector_deg"] = {phi.x(), phi.y(), phi.z()};
-      out["chi2"] = c.evidence->chi2;
-      out["held"] = c.evidence->held;
+      add_evidence(c.evidence->estimated, c.evidence->covariance, c.evidence->chi2, c.evidence->held,
+                   &j["rig_corrections"].back());
     }
   }
   if (r.final_without_correction) {
