@@ -31,6 +31,7 @@ add_library(lvba_dataset
   dataset/dataset.cc
   dataset/dataset_loader.cc
   dataset/fastlivo2.cc
+  dataset/frame_cache.cc
   dataset/frame_scan.cc
   dataset/folder_format.cc
   dataset/kitti_calib.cc

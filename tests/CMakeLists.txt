@@ -40,7 +40,7 @@ lvba_add_test(colmap_interop_tests integration colmap_interop_test.cc)
 lvba_add_test(cli_tests integration cli_test.cc output_folder_test.cc)
 target_compile_definitions(cli_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>")
 add_dependencies(cli_tests lvba)
-lvba_add_test(dataset_tests unit dataset_test.cc kitti_odometry_test.cc fastlivo2_test.cc ros_messages_test.cc)
+lvba_add_test(dataset_tests unit dataset_test.cc frame_cache_test.cc kitti_odometry_test.cc fastlivo2_test.cc ros_messages_test.cc)
 # OpenCV writes the grey / 16-bit / resized images the loader must handle.
 target_link_libraries(dataset_tests PRIVATE opencv_core opencv_imgcodecs opencv_imgproc)
 lvba_add_test(simulator_tests integration simulator_test.cc)

@@ -168,6 +168,27 @@ TEST_F(Run, AFailedRunLeavesTheEarlierOutputIntact) {
   EXPECT_TRUE(fs::is_regular_file(out + "/sparse/0/images.bin"));
 }
 
+// Every stage reads the images and scans again; the run's frame cache decodes each file once and
+// changes no result: the same run reading every file each time writes the same poses and scores.
+TEST_F(Run, EachFileIsReadOnceAndTheFrameCacheChangesNoResult) {
+  ASSERT_EQ(run_->exit_code, 0) << run_->output;
+  const std::string out = *dir_ / "out";
+  const nlohmann::json report = ReadJson(out + "/report.json");
+  EXPECT_EQ(report["frame_reads"]["images_decoded"].get<size_t>(), 10u) << report["frame_reads"];
+  EXPECT_EQ(report["frame_reads"]["scans_read"].get<size_t>(), 10u) << report["frame_reads"];
+  EXPECT_GT(report["frame_reads"]["reads_saved"].get<size_t>(), 40u) << report["frame_reads"];
+  std::ofstream(*dir_ / "no_cache.yaml") << "input:\n  frame_cache_mib: 0\n";
+  const std::string uncached = *dir_ / "uncached";
+  const auto again = testing::RunCommand(kLvba + " run --dataset " + *dir_ / "sim" + " " + RunArgs::kRun + " --config " +
+                                         *dir_ / "no_cache.yaml" + " --out " + uncached);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  const nlohmann::json other = ReadJson(uncached + "/report.json");
+  EXPECT_EQ(other["frame_reads"]["reads_saved"].get<size_t>(), 0u);
+  EXPECT_EQ(testing::ReadText(uncached + "/poses/camera_poses.txt"), testing::ReadText(out + "/poses/camera_poses.txt"));
+  EXPECT_EQ(testing::ReadText(uncached + "/exposures.txt"), testing::ReadText(out + "/exposures.txt"));
+  EXPECT_EQ(other["metrics"], report["metrics"]);
+}
+
 TEST(RunConfig, DefaultConfigIsAValidConfigAndKeysApply) {
   testing::TempDir dir;
   const auto printed = testing::RunCommand(kLvba + " default-config");

@@ -84,9 +84,10 @@ TEST_F(VisualBA, ConvergesFromTenCentimetresAndOneDegreeAndRecoversExposures) {
   // relative poses within 2 mm, exposures within 0.1 %, PSNR above the ground truth's.
   ExpectIssueBounds(r, *dataset_);
   EXPECT_GT(Psnr(r.world_from_cam, r.exposures), Psnr(dataset_->ground_truth->world_from_cam, TrueExposures()) - 0.5);
-  // The rig's extrinsic is exact here: the common correction D the solve finds is noise (measured
-  // chi-square 1.3 against 11.34), so it is held at identity, and its sigma is the per-frame
-  // prior's over sqrt(frames).
+  // The rig's extrinsic is exact here: the common correction D the solve finds is noise, so it is
+  // held at identity. Its sigma comes from the per-frame priors: never below the prior's over
+  // sqrt(frames) (what all n priors together allow), above it by how little the photometric term
+  // holds each frame's own rotation (measured up to 1.27x, the roll at a 0.1 deg prior).
   ASSERT_TRUE(r.ba.correction_covariance.has_value());
   EXPECT_LT(r.ba.correction_chi2, VisualBAOptions().extrinsic_min_chi2);
   EXPECT_TRUE(r.ba.correction_held);
@@ -94,7 +95,9 @@ TEST_F(VisualBA, ConvergesFromTenCentimetresAndOneDegreeAndRecoversExposures) {
   const double prior_sigma_rad = VisualBAOptions().prior_rotation_deg * M_PI / 180;
   const double frames = double(dataset_->camera_frames.size());
   for (int k = 0; k < 3; ++k) {
-    EXPECT_LT(std::sqrt((*r.ba.correction_covariance)(k, k)), 1.2 * prior_sigma_rad / std::sqrt(frames)) << k;
+    const double sigma = std::sqrt((*r.ba.correction_covariance)(k, k));
+    EXPECT_GT(sigma, 0.99 * prior_sigma_rad / std::sqrt(frames)) << k;
+    EXPECT_LT(sigma, 1.5 * prior_sigma_rad / std::sqrt(frames)) << k;
   }
   // The scene points come out as COLMAP points3D: reference first, then targets, with normals.
   ASSERT_FALSE(r.ba.scene.Points3D().empty());

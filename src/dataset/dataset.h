@@ -5,6 +5,7 @@
 // recording of thousands of frames costs kilobytes here.
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,8 @@
 #include "scene/camera.h"
 
 namespace lvba {
+
+class FrameCache;  // dataset/frame_cache.h
 
 // One camera of the rig.
 struct RigCamera {
@@ -73,6 +76,9 @@ struct Dataset {
   // Files read outside `root` (KITTI raw's calibration beside the drive, --initial-poses, --images):
   // with root and the image and scan folders, what an output folder may never replace.
   std::vector<std::string> outside_files;
+  // Decoded images and read scans shared by the stages of a run (null: each read goes to disk).
+  // `lvba run` sets it; read frames with ReadCameraImage / ReadLidarScan (dataset/frame_cache.h).
+  std::shared_ptr<FrameCache> frame_cache;
 
   // Index of the LiDAR frame nearest in time to camera frame `camera_index`.
   size_t NearestLidarFrame(size_t camera_index) const;

@@ -1,5 +1,6 @@
 #include "dataset/dataset_loader.h"
 
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <random>
@@ -28,16 +29,31 @@ std::string PixelFormatName(const ImageReadInfo& info) {
 // mixes grey and colour (or 8- and 16-bit) frames is almost always two cameras' images in one folder,
 // and their intensities are not comparable, so it is an error; a consistently grey or 16-bit
 // recording is fine (read as three equal channels / scaled to 8 bits) and gets a warning.
+// Decoded in parallel; the first bad image in frame order is the one reported.
 void ValidateImages(Dataset* dataset) {
+  const size_t n = dataset->camera_frames.size();
+  std::vector<ImageReadInfo> infos(n);
+  std::vector<int> widths(n, 0), heights(n, 0);
+  std::vector<std::exception_ptr> errors(n);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long i = 0; i < static_cast<long>(n); ++i) {
+    try {
+      const ImageRgb8 image = ReadImageRgb8(dataset->camera_frames[i].image_path, &infos[i]);
+      widths[i] = image.width, heights[i] = image.height;
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  }
   ImageReadInfo first;
   std::string first_path;
-  for (const CameraFrame& frame : dataset->camera_frames) {
-    ImageReadInfo info;
-    const ImageRgb8 image = ReadImageRgb8(frame.image_path, &info);
+  for (size_t i = 0; i < n; ++i) {
+    if (errors[i]) std::rethrow_exception(errors[i]);
+    const CameraFrame& frame = dataset->camera_frames[i];
+    ImageReadInfo info = infos[i];
     const Camera& camera = dataset->rig.cameras.at(frame.camera).camera;
-    if (static_cast<uint64_t>(image.width) != camera.width || static_cast<uint64_t>(image.height) != camera.height) {
-      throw FormatError(frame.image_path + ": image is " + std::to_string(image.width) + "x" +
-                        std::to_string(image.height) + " but the camera is " + std::to_string(camera.width) + "x" +
+    if (static_cast<uint64_t>(widths[i]) != camera.width || static_cast<uint64_t>(heights[i]) != camera.height) {
+      throw FormatError(frame.image_path + ": image is " + std::to_string(widths[i]) + "x" +
+                        std::to_string(heights[i]) + " but the camera is " + std::to_string(camera.width) + "x" +
                         std::to_string(camera.height));
     }
     info.source_channels = info.source_channels == 1 ? 1 : 3;  // alpha is dropped: RGBA counts as colour

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "dataset/frame_cache.h"
 #include "evaluation/eval_dump.h"
 #include "evaluation/image_metrics.h"
 #include "geometry/timed_pose.h"
@@ -185,7 +186,8 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
 #pragma omp parallel for schedule(dynamic, 1)
   for (long k = 0; k < static_cast<long>(frames.size()); ++k) {
     const size_t i = frames[k];
-    const ImageRgb8 raw = ReadImageRgb8(d.camera_frames[i].image_path);
+    const std::shared_ptr<const ImageRgb8> raw_image = ReadCameraImage(d, i);
+    const ImageRgb8& raw = *raw_image;
     const RenderedImage rendered =
         RenderRadianceMap(map, input.cameras.at(d.camera_frames[i].camera), input.world_from_cam[i].Inverse(),
                           input.exposures[i], options.render);

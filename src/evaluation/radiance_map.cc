@@ -5,8 +5,7 @@
 #include <unordered_map>
 
 #include "geometry/voxel_key.h"
-#include "image/image_io.h"
-#include "dataset/frame_scan.h"
+#include "dataset/frame_cache.h"
 #include "util/progress.h"
 
 namespace lvba {
@@ -40,17 +39,17 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
   Progress progress("eval: colourise scans", n);
 #pragma omp parallel for schedule(dynamic, 1)
   for (int s = 0; s < n; ++s) {
-    const LidarFrame& frame = dataset.lidar_frames[s];
     // The nearest shot's images (one per rig camera); a point takes its colour from the first
     // camera, in rig order, whose image it falls in.
     const std::vector<size_t>& shot = shots[s];
-    std::vector<ImageRgb8> images;
+    std::vector<std::shared_ptr<const ImageRgb8>> images;
     std::vector<Rigid3d> cam_from_lidar;
     for (size_t c : shot) {
-      images.push_back(ReadImageRgb8(dataset.camera_frames[c].image_path));
+      images.push_back(ReadCameraImage(dataset, c));
       cam_from_lidar.push_back(world_from_cam[c].Inverse() * world_from_lidar[s]);
     }
-    const Scan scan = ReadFrameScan(frame).points;
+    const std::shared_ptr<const ScanReadResult> read = ReadLidarScan(dataset, s);
+    const Scan& scan = read->points;
     std::vector<ColouredPoint>& out = per_scan[s];
     const double min_range2 = options.min_range * options.min_range;
     const double max_range2 = options.max_range > 0 ? options.max_range * options.max_range : HUGE_VAL;
@@ -63,7 +62,7 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
         const Eigen::Vector3d pc = cam_from_lidar[k] * p.Position();
         if (pc.z() < options.min_depth) continue;
         const Eigen::Vector2d px = dataset.CameraOf(shot[k]).camera.ImgFromCam(pc);
-        if (SampleBilinear(images[k], px.x(), px.y(), &rgb)) seen = k;
+        if (SampleBilinear(*images[k], px.x(), px.y(), &rgb)) seen = k;
       }
       if (seen == shot.size()) continue;
       const size_t c = shot[seen];

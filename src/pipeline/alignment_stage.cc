@@ -1,7 +1,6 @@
 #include "pipeline/alignment_stage.h"
 
-#include "dataset/frame_scan.h"
-#include "image/image_io.h"
+#include "dataset/frame_cache.h"
 #include "pipeline/visual_stage.h"
 #include "util/error.h"
 #include "util/progress.h"
@@ -16,17 +15,18 @@ MapAlignmentResult RunMapAlignment(const Dataset& dataset, const std::vector<Rig
   const std::string problem = options.Check();
   if (!problem.empty()) throw OptionError(problem);
   const size_t n = dataset.camera_frames.size(), m = dataset.lidar_frames.size();
-  std::vector<ImageRgb8> images(n);
+  std::vector<std::shared_ptr<const ImageRgb8>> images(n);
   std::vector<std::vector<Eigen::Vector3f>> scans(m);
   {
     Progress progress("alignment: read images and scans", n + m);
 #pragma omp parallel for schedule(dynamic, 1)
     for (long i = 0; i < static_cast<long>(n + m); ++i) {
       if (i < static_cast<long>(n)) {
-        images[i] = ReadImageRgb8(dataset.camera_frames[i].image_path);
+        images[i] = ReadCameraImage(dataset, i);
       } else {
         const size_t s = i - n;
-        for (const LidarPoint& p : ReadFrameScan(dataset.lidar_frames[s]).points) {
+        const std::shared_ptr<const ScanReadResult> scan = ReadLidarScan(dataset, s);
+        for (const LidarPoint& p : scan->points) {
           if (p.Position().norm() >= min_range) scans[s].push_back((world_from_lidar[s] * p.Position()).cast<float>());
         }
       }
@@ -36,7 +36,7 @@ MapAlignmentResult RunMapAlignment(const Dataset& dataset, const std::vector<Rig
   MapAlignmentInput input;
   input.exposures = exposures;
   for (size_t i = 0; i < n; ++i) {
-    input.images.push_back(&images[i]);
+    input.images.push_back(images[i].get());
     input.cameras.push_back(&dataset.CameraOf(i).camera);
   }
   // A scan is coloured by its nearest shot, that shot's images in rig order (as the judge does).

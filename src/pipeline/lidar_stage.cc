@@ -1,7 +1,7 @@
 #include "pipeline/lidar_stage.h"
 
 #include "lidar/camera_pose_update.h"
-#include "dataset/frame_scan.h"
+#include "dataset/frame_cache.h"
 #include "util/error.h"
 #include "util/progress.h"
 
@@ -26,7 +26,8 @@ LidarStageResult RunLidarStage(const Dataset& dataset, const LidarStageOptions& 
     Progress progress("lidar: read scans", m);
 #pragma omp parallel for schedule(dynamic, 1)
     for (long j = 0; j < static_cast<long>(m); ++j) {
-      const ScanReadResult read = ReadFrameScan(dataset.lidar_frames[j]);
+      const std::shared_ptr<const ScanReadResult> scan = ReadLidarScan(dataset, j);
+      const ScanReadResult& read = *scan;
       std::vector<Eigen::Vector3d> kept;
       kept.reserve(read.points.size());
       for (const LidarPoint& p : read.points) {

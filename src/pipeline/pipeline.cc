@@ -16,10 +16,14 @@
 
 namespace lvba {
 
-RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::string& out_dir,
+RunResult RunPipeline(const Dataset& dataset, const RunOptions& options, const std::string& out_dir,
                       const std::string& inputs_json, bool overwrite) {
   const std::string problem = options.Check();
   if (!problem.empty()) throw OptionError(problem);
+  Dataset d = dataset;
+  if (d.frame_cache == nullptr && options.frame_cache_mib > 0) {
+    d.frame_cache = std::make_shared<FrameCache>(static_cast<size_t>(options.frame_cache_mib) << 20);
+  }
   // Created first: an unwritable output folder fails before any work is done.
   AtomicDirectory out(out_dir, {"run", overwrite, DatasetInputPaths(d)});
   RunLog log(Progress::IsQuiet());
@@ -176,6 +180,7 @@ RunResult RunPipeline(const Dataset& d, const RunOptions& options, const std::st
     result.counts = WriteRunOutputs(products, out.path(), out_dir);
   }
   result.peak_rss_mib = PeakResidentMiB();
+  if (d.frame_cache != nullptr) result.frame_reads = d.frame_cache->GetStats();
   {
     AtomicFile report(out.path() + "/report.json", false);
     report.stream() << RunReportJson(result, options, inputs_json) << "\n";

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dataset/dataset.h"
+#include "dataset/frame_cache.h"
 #include "evaluation/evaluator.h"
 #include "pipeline/run_options.h"
 #include "pipeline/run_outputs.h"
@@ -56,6 +57,7 @@ struct RunResult {
   std::vector<RigCorrection> rig_corrections;
   std::vector<StageTiming> timings;
   double peak_rss_mib = 0;
+  FrameCache::Stats frame_reads;  // files read from disk, reads the cache saved, what it held at the end
   std::vector<std::string> warnings;
   // Stages that found nothing to optimise (no planes, no texture) and kept their input poses. The
   // outputs are complete but not refined: `lvba run` exits with kExitDegraded.

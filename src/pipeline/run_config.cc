@@ -17,6 +17,8 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
   VisualBAOptions& v = o->visual;
   EvaluationOptions& e = o->evaluation;
   return {
+      {"input.frame_cache_mib", "decoded images and scans kept for the stages (MiB; 0: read each time)",
+       &o->frame_cache_mib},
       // LiDAR BA (paper Sec. II-B) and its products.
       {"lidar.skip_ba", "keep the input LiDAR poses (--skip-lidar-ba)", &l.skip_ba},
       {"lidar.root_voxel_size", "root voxel size of the final outer iterations (m)", &l.ba.voxels.root_voxel_size},

@@ -3,6 +3,7 @@
 namespace lvba {
 
 std::string RunOptions::Check() const {
+  if (frame_cache_mib < 0) return "input.frame_cache_mib must be >= 0";
   std::string problem = lidar.Check();
   if (!problem.empty()) return "lidar: " + problem;
   problem = visual.Check();

@@ -22,6 +22,9 @@ struct RunOptions {
   bool write_pcd = false;       // also map_rgb.pcd beside map_rgb.ply
   bool colour_points3D = true;  // points3D RGB from the images (run_outputs.h)
   TrainerOutputOptions trainer;  // images/, depths/, transforms.json, sparse_pc.ply
+  // Decoded images and scans kept for the stages that read them again (dataset/frame_cache.h):
+  // 159 MiB for the KITTI sample's 51 frames; past the budget files are read each time.
+  int frame_cache_mib = 512;
   std::string Check() const;
 };
 

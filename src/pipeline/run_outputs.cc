@@ -8,10 +8,10 @@
 #include "colmap_io/model_io.h"
 #include "colmap_io/project_ini.h"
 #include "colmap_io/two_view_geometry.h"
+#include "dataset/frame_cache.h"
 #include "evaluation/eval_dump.h"
 #include "geometry/timed_pose.h"
 #include "geometry/voxel_key.h"
-#include "image/image_io.h"
 #include "image/undistort.h"
 #include "pipeline/trainer_outputs.h"
 #include "util/atomic_file.h"
@@ -32,7 +32,8 @@ void ColourPoints3D(const Dataset& d, const std::vector<double>& exposures, Reco
   for (long i = 0; i < static_cast<long>(n); ++i) {
     const Image& image = model->GetImage(static_cast<image_t>(i + 1));
     if (image.points2D.empty()) continue;
-    const ImageRgb8 rgb = ReadImageRgb8(d.camera_frames[i].image_path);
+    const std::shared_ptr<const ImageRgb8> rgb_image = ReadCameraImage(d, i);
+    const ImageRgb8& rgb = *rgb_image;
     for (const Point2D& point : image.points2D) {
       Eigen::Vector3f c;
       if (point.HasPoint3D() && SampleBilinear(rgb, point.xy.x(), point.xy.y(), &c)) {

@@ -143,6 +143,10 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
   }
   j["stages"] = stages;
   j["peak_rss_mib"] = r.peak_rss_mib;
+  j["frame_reads"] = {{"images_decoded", r.frame_reads.images_decoded},
+                      {"scans_read", r.frame_reads.scans_read},
+                      {"reads_saved", r.frame_reads.hits},
+                      {"cached_mib", static_cast<double>(r.frame_reads.bytes) / (1 << 20)}};
   j["options_yaml"] = ConfigToYaml(options);
   j["warnings"] = r.warnings;
   return j.dump(2);

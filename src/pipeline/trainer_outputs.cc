@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <limits>
 
-#include "dataset/frame_scan.h"
+#include "dataset/frame_cache.h"
 #include "evaluation/eval_dump.h"
 #include "image/image_io.h"
 #include "image/undistort.h"
@@ -51,7 +51,7 @@ void WriteImages(const Dataset& d, const Reconstruction& model, const TrainerOut
     if (link) {
       fs::create_symlink(fs::absolute(d.camera_frames[i].image_path), out);
     } else {
-      ImageRgb8 pixels = ReadImageRgb8(d.camera_frames[i].image_path);
+      ImageRgb8 pixels = *ReadCameraImage(d, i);
       const Camera& source = d.CameraOf(i).camera;
       if (HasDistortion(source)) pixels = UndistortImage(pixels, source, model.GetCamera(image.camera_id));
       if (o.normalize_exposure) DivideBy(image.exposure / eps0, &pixels);
@@ -81,7 +81,8 @@ void WriteDepths(const Dataset& d, const Reconstruction& model, const std::vecto
                                                            [](const LidarFrame& f) { return f.timestamp; }));
       for (long s = std::max(0l, nearest - window); s <= std::min(scans - 1, nearest + window); ++s) {
         const Rigid3d cam_from_lidar = image.cam_from_world * world_from_lidar[s];
-        for (const LidarPoint& p : ReadFrameScan(d.lidar_frames[s]).points) {
+        const std::shared_ptr<const ScanReadResult> scan = ReadLidarScan(d, s);
+        for (const LidarPoint& p : scan->points) {
           const Eigen::Vector3d pc = cam_from_lidar * p.Position();
           if (pc.z() < 0.1) continue;
           const Eigen::Vector2d px = camera.ImgFromCam(pc);

@@ -1,7 +1,7 @@
 #include "pipeline/visual_stage.h"
 
 #include "geometry/timed_pose.h"
-#include "image/image_io.h"
+#include "dataset/frame_cache.h"
 #include "util/error.h"
 #include "util/nearest_in_time.h"
 #include "util/progress.h"
@@ -35,7 +35,7 @@ VisualFrames LoadVisualFrames(const Dataset& dataset, const LidarStageResult& li
     Progress progress("visual: image pyramids", n);
 #pragma omp parallel for schedule(dynamic, 1)
     for (long i = 0; i < static_cast<long>(n); ++i) {
-      frames.pyramids[i] = ImagePyramid(ReadImageRgb8(dataset.camera_frames[i].image_path), options.pyramid_levels,
+      frames.pyramids[i] = ImagePyramid(*ReadCameraImage(dataset, i), options.pyramid_levels,
                                       options.image_blur_sigma);
       progress.Tick();
     }
