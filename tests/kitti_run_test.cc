@@ -67,8 +67,9 @@ TEST(KittiRun, EndToEndImprovesOnTheOxtsPoses) {
 // Issue 16's robust start on a real drive: every camera 0.1 m / 1 deg off (the simulator's noise
 // model through --perturb-cameras, LiDAR poses untouched). No guard fires and every frame ends
 // within 2 cm / 0.05 deg of the run from the dataset's cameras. Measured on frames 0-7: 0.06 cm
-// and 0.001 deg at worst (both runs hold D); on all 51 frames the runs decide D differently and
-// the worst frame ends 1.5 cm / 0.18 deg apart (docs/method.md, results).
+// and 0.001 deg at worst (both runs hold D); on all 51 frames, where the clean run keeps 11 % of
+// D and the bad start none, 0.68 cm / 0.038 deg (`bash bench/bad_start.sh OUT`, too long for the
+// suite; docs/method.md, results).
 TEST(KittiRun, FromABadStartTheCamerasEndWhereTheCleanRunsDo) {
   ASSERT_TRUE(fs::is_directory(testing::KittiRawDrive())) << "set LVBA_DATA_DIR";
   testing::TempDir dir;

@@ -99,12 +99,16 @@ RunResult RunPipeline(const Dataset& dataset, const RunOptions& options, const s
     result.extrinsic_correction_covariance = visual->ba.correction_covariance;
     result.extrinsic_correction_chi2 = visual->ba.correction_chi2;
     result.extrinsic_correction_held = visual->ba.correction_held;
+    result.extrinsic_correction_kept = visual->ba.correction_kept;
     result.extrinsic_correction_estimated = visual->ba.estimated_correction;
     char line[200];
-    std::snprintf(line, sizeof(line), "visual ba: extrinsic correction %.3f deg, %.4f m (chi-square %.1f, 3 dof%s)",
+    std::snprintf(line, sizeof(line),
+                  "visual ba: extrinsic correction %.3f deg, %.4f m (chi-square %.1f, 3 dof: %s %.0f %% of %.3f deg)",
                   RotationDifferenceDeg(result.extrinsic_correction.rotation, Eigen::Quaterniond::Identity()),
                   result.extrinsic_correction.translation.norm(), result.extrinsic_correction_chi2,
-                  result.extrinsic_correction_held ? ": not significant, held at identity" : "");
+                  result.extrinsic_correction_held ? "not significant, held at identity," : "kept",
+                  100 * result.extrinsic_correction_kept,
+                  RotationDifferenceDeg(result.extrinsic_correction_estimated.rotation, Eigen::Quaterniond::Identity()));
     log.Info(line);
     const CameraCorrections corrections = RigCameraCorrections(d.rig, visual->ba);
     for (size_t k = 1; k < d.rig.cameras.size(); ++k) {
@@ -118,10 +122,11 @@ RunResult RunPipeline(const Dataset& dataset, const RunOptions& options, const s
       result.rig_corrections.push_back(c);
       const Eigen::Vector3d centre = -(e.rotation.inverse() * e.translation);
       std::snprintf(line, sizeof(line),
-                    "visual ba: rig correction of %s: %.3f deg, centre moved (%.4f, %.4f, %.4f) m (chi-square %.1f%s)",
+                    "visual ba: rig correction of %s: %.3f deg, centre moved (%.4f, %.4f, %.4f) m (chi-square %.1f%s, %.0f %% kept)",
                     c.camera.c_str(), RotationDifferenceDeg(e.rotation, Eigen::Quaterniond::Identity()), centre.x(),
                     centre.y(), centre.z(), c.evidence ? c.evidence->chi2 : 0.0,
-                    c.evidence && c.evidence->held ? ": not significant, held at identity" : "");
+                    c.evidence && c.evidence->held ? ": not significant, held at identity" : "",
+                    c.evidence ? 100 * c.evidence->kept : 100.0);
       log.Info(line);
     }
     // It does not run when the patch BA found nothing to optimise: a scene without two views of

@@ -45,6 +45,7 @@ struct RunResult {
   std::optional<Eigen::Matrix<double, 6, 6>> extrinsic_correction_covariance;
   double extrinsic_correction_chi2 = 0;
   bool extrinsic_correction_held = false;  // below visual.extrinsic_min_chi2: D taken back out
+  double extrinsic_correction_kept = 1;    // the fraction of the estimate applied (visual.extrinsic_shrink)
   Rigid3d extrinsic_correction_estimated;  // D as solved, before any hold
   std::optional<EvaluationResult> final_without_correction;
   // A rigid rig's other cameras (visual.rig_rigid): each one's rig correction E relative to the

@@ -84,6 +84,8 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
        &v.extrinsic_prior_m},
       {"visual.extrinsic_min_chi2", "D is kept only above this chi-square from identity (3 dof; 0: always)",
        &v.extrinsic_min_chi2},
+      {"visual.extrinsic_shrink", "above it, keep the fraction 1 - extrinsic_min_chi2 / chi2 of D (and of each E), not all",
+       &v.extrinsic_shrink},
       {"visual.common_offset_prior_m", "per-frame deviations from the priors kept zero-mean to this sigma (m)",
        &v.common_offset_prior_m},
       {"visual.common_offset_window", "over each run of this many consecutive frames (0: all)", &v.common_offset_window},

@@ -79,7 +79,7 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
   // forward) of its rotation, the rotation as estimated (also when then held at identity), its
   // chi-square from identity and whether it was held.
   auto add_evidence = [](const Rigid3d& estimated, const Eigen::Matrix<double, 6, 6>& covariance, double chi2, bool held,
-                         nlohmann::json* out) {
+                         double kept, nlohmann::json* out) {
     nlohmann::json sigma = nlohmann::json::array();
     for (int k = 0; k < 3; ++k) sigma.push_back(std::sqrt(covariance(k, k)) * 180 / M_PI);
     const Eigen::AngleAxisd e(estimated.rotation);
@@ -88,10 +88,11 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
     (*out)["rotation_sigma_deg"] = sigma;
     (*out)["chi2"] = chi2;
     (*out)["held"] = held;
+    (*out)["kept_fraction"] = kept;
   };
   if (r.extrinsic_correction_covariance) {
     add_evidence(r.extrinsic_correction_estimated, *r.extrinsic_correction_covariance, r.extrinsic_correction_chi2,
-                 r.extrinsic_correction_held, &j["extrinsic_correction"]);
+                 r.extrinsic_correction_held, r.extrinsic_correction_kept, &j["extrinsic_correction"]);
   }
   for (const RunResult::RigCorrection& c : r.rig_corrections) {
     const Eigen::Matrix4d rows = c.refined_lidar_from_cam.ToMatrix4d().transpose();
@@ -103,7 +104,7 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
          {"refined_lidar_from_cam_row_major", std::vector<double>(rows.data(), rows.data() + 16)}});
     if (c.evidence) {
       add_evidence(c.evidence->estimated, c.evidence->covariance, c.evidence->chi2, c.evidence->held,
-                   &j["rig_corrections"].back());
+                   c.evidence->kept, &j["rig_corrections"].back());
     }
   }
   if (r.final_without_correction) {

@@ -474,30 +474,41 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
   } else {
     for (size_t i = 0; i < n; ++i) groups.push_back({i});
   }
-  // D and each E are kept only when the data ask for them (chi-square of the rotation, 3 dof).
+  // D and each E are kept only as far as the data ask for them (chi-square of the rotation, 3 dof):
+  // none below extrinsic_min_chi2, and above it all or (extrinsic_shrink) a fraction growing with
+  // the evidence.
   auto rotation_chi2 = [](const Rigid3d& correction, const Eigen::Matrix<double, 6, 6>& covariance) {
     const Eigen::AngleAxisd d(correction.rotation);
     const Eigen::Vector3d phi = d.angle() * d.axis();
     return phi.dot(covariance.topLeftCorner<3, 3>().ldlt().solve(phi));
   };
+  auto kept_fraction = [&](double chi2) {
+    if (chi2 < options.extrinsic_min_chi2) return 0.0;
+    return options.extrinsic_shrink && chi2 > 0 ? 1.0 - options.extrinsic_min_chi2 / chi2 : 1.0;
+  };
   bool followers_moved = false;
   for (auto& [camera, evidence] : result.rig_correction_evidence) {
     evidence.estimated = result.rig_corrections.at(camera);
     evidence.chi2 = rotation_chi2(evidence.estimated, evidence.covariance);
-    if (evidence.chi2 < options.extrinsic_min_chi2) {
-      result.rig_corrections[camera] = Rigid3d();
-      evidence.held = true;
+    evidence.kept = kept_fraction(evidence.chi2);
+    evidence.held = evidence.kept == 0;
+    if (evidence.kept < 1) {
+      result.rig_corrections[camera] =
+          evidence.held ? Rigid3d() : InterpolateRigid3d(Rigid3d(), evidence.estimated, evidence.kept);
       followers_moved = true;
     }
   }
   if (result.correction_covariance) {
     result.correction_chi2 = rotation_chi2(result.prior_correction, *result.correction_covariance);
     result.estimated_correction = result.prior_correction;
-    if (result.correction_chi2 < options.extrinsic_min_chi2) {
-      const Rigid3d undo = result.prior_correction.Inverse();
-      for (Rigid3d& pose : result.cam_from_world) pose = undo * pose;
-      result.prior_correction = Rigid3d();
-      result.correction_held = true;
+    result.correction_kept = kept_fraction(result.correction_chi2);
+    result.correction_held = result.correction_kept == 0;
+    if (result.correction_kept < 1) {
+      const Rigid3d kept = result.correction_held ? Rigid3d()
+                                                  : InterpolateRigid3d(Rigid3d(), result.prior_correction, result.correction_kept);
+      const Rigid3d change = kept * result.prior_correction.Inverse();
+      for (Rigid3d& pose : result.cam_from_world) pose = change * pose;
+      result.prior_correction = kept;
       followers_moved = true;
     }
   }

@@ -101,7 +101,8 @@ struct VisualBAResult {
     Rigid3d estimated;
     Eigen::Matrix<double, 6, 6> covariance;
     double chi2 = 0;
-    bool held = false;
+    bool held = false;  // kept fraction 0
+    double kept = 1;    // the fraction of the estimate applied (VisualBAOptions::extrinsic_shrink)
   };
   std::map<camera_t, RigCorrectionEvidence> rig_correction_evidence;
   Reconstruction scene;                 // the last level's scene points as points3D
@@ -116,6 +117,7 @@ struct VisualBAResult {
   // True when D fell short of extrinsic_min_chi2 and was taken back out (prior_correction is then
   // identity and the cameras carry no common correction).
   bool correction_held = false;
+  double correction_kept = 1;    // the fraction of the estimate applied (VisualBAOptions::extrinsic_shrink)
   Rigid3d estimated_correction;  // D as solved, before any hold
   std::vector<uint32_t> flagged_frames;  // kept their input pose (guard)
   // Set when no frame could be refined (no scene points: textureless images or no plane points):

@@ -106,6 +106,11 @@ struct VisualBAOptions {
   // turned back by D^-1 and D reported as held. 11.34 is chi-square's 99 % point: a correction
   // that small is what noise in the per-frame deviations makes. 0 keeps D always.
   double extrinsic_min_chi2 = 11.34;
+  // Above the threshold, true keeps the fraction 1 - extrinsic_min_chi2 / chi2 of the estimate
+  // (zero at the threshold, one in the limit); false keeps all of it. A hard test flips at its
+  // threshold: two runs whose chi-squares straddle it end a whole D apart (KITTI: 12.7 kept and
+  // 10.5 held from a bad start, 0.09 deg per frame). The fraction is continuous in the evidence.
+  bool extrinsic_shrink = true;
   // The per-frame deviations from the corrected priors D * P_i are kept zero-mean over each run
   // of `common_offset_window` consecutive frames (0: all frames), to this sigma: the cameras as a
   // whole follow D and the LiDAR map, and the per-frame priors only let them move relative to
