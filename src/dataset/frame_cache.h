@@ -1,7 +1,7 @@
 #pragma once
-// Decoded images and read scans, kept for the stages of one run. Every stage and evaluation of
-// `lvba run` reads the same files again (a KITTI run decoded each PNG eight times, 7 % of its CPU
-// time in zlib and libpng, BENCHMARKS.md); a stage reads through ReadCameraImage /
+// Decoded images and read scans, kept for the stages of one run. Without it every stage and
+// evaluation of `lvba run` reads the same files again (a KITTI run decoded each PNG eight times,
+// 7 % of its CPU time in zlib and libpng, BENCHMARKS.md); a stage reads through ReadCameraImage /
 // ReadLidarScan, which go through the dataset's cache when it has one.
 //
 // Entries are keyed by file path, so a dataset cut to a frame range or chunk shares them. What a
