@@ -6,14 +6,7 @@
 # axes) is taken out. Prints each run's final PSNR and D's chi-square and whether it was held.
 # Usage: bench/bad_start.sh OUT [FRAMES=0:51] [extra `lvba run` arguments for both runs]
 set -euo pipefail
-cd "$(dirname "$0")/.."
-out=${1:?usage: bench/bad_start.sh OUT [FRAMES] [run args]}
-frames=${2:-0:51}
-shift $(( $# >= 2 ? 2 : 1 ))
-data="${LVBA_DATA_DIR:-$(cd .. && pwd)/shared/data}"
-drive="$data/kitti_raw/2011_09_26/2011_09_26_drive_0009_sync"
-lvba=./build/lvba
-mkdir -p "$out"
+. "$(dirname "$0")/kitti_drive_args.sh"
 common=(--no-keyframes --frames "$frames" --dataset "$drive" --quiet --overwrite)
 "$lvba" run "${common[@]}" "$@" --out "$out/start" > /dev/null
 "$lvba" run "${common[@]}" "$@" --perturb-cameras 0.1,1 --out "$out/bad" > /dev/null

@@ -5,14 +5,7 @@
 # of A's cameras from B's (the camera's z axis; median of |offset| and frame 0's offset).
 # Usage: bench/pose_gain.sh OUT [FRAMES=0:51] [extra `lvba run` arguments for A, e.g. --config C]
 set -euo pipefail
-cd "$(dirname "$0")/.."
-out=${1:?usage: bench/pose_gain.sh OUT [FRAMES] [run args]}
-frames=${2:-0:51}
-shift $(( $# >= 2 ? 2 : 1 ))
-data="${LVBA_DATA_DIR:-$(cd .. && pwd)/shared/data}"
-drive="$data/kitti_raw/2011_09_26/2011_09_26_drive_0009_sync"
-lvba=./build/lvba
-mkdir -p "$out"
+. "$(dirname "$0")/kitti_drive_args.sh"
 common=(--no-keyframes --frames "$frames" --dataset "$drive")
 "$lvba" run --quiet "${common[@]}" --skip-visual-ba --no-eval --overwrite --out "$out/B" > /dev/null
 "$lvba" run --quiet "${common[@]}" "$@" --overwrite --out "$out/A" > /dev/null

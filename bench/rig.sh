@@ -5,14 +5,7 @@
 # and the rig's stereo baseline (centre distance of each shot's pair: mean, min, max).
 # Usage: bench/rig.sh OUT [FRAMES=0:51] [extra `lvba run` arguments for the rig run]
 set -euo pipefail
-cd "$(dirname "$0")/.."
-out=${1:?usage: bench/rig.sh OUT [FRAMES] [run args]}
-frames=${2:-0:51}
-shift $(( $# >= 2 ? 2 : 1 ))
-data="${LVBA_DATA_DIR:-$(cd .. && pwd)/shared/data}"
-drive="$data/kitti_raw/2011_09_26/2011_09_26_drive_0009_sync"
-lvba=./build/lvba
-mkdir -p "$out"
+. "$(dirname "$0")/kitti_drive_args.sh"
 common=(--no-keyframes --frames "$frames" --dataset "$drive" --quiet --overwrite)
 run() {  # NAME ARGS...: wall seconds and peak RSS (MiB) into OUT/NAME.time
   local name=$1
