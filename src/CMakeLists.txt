@@ -76,6 +76,7 @@ target_sources(lvba_image PRIVATE image/image_pyramid.cc image/gaussian_blur.cc 
 
 # Stage 2: photometric visual BA (scene points, visibility, cost, adjuster, coarse to fine).
 add_library(lvba_visual
+  visual/correction_evidence.cc
   visual/direct_solver.cc
   visual/photometric_cost.cc
   visual/photometric_noise.cc

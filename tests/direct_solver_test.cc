@@ -139,10 +139,10 @@ TEST(DirectSolver, PhotometricBundleAdjustmentReachesCeresOptimum) {
   // apart in relative cost (the direct one lower); the poses above are what must agree.
   EXPECT_NEAR(direct.ba.final_cost, ceres_result.ba.final_cost, 1e-4 * ceres_result.ba.final_cost);
   // D's covariance agrees too (Ceres' estimator against the direct solver's inverse Hessian).
-  ASSERT_TRUE(direct.ba.correction_covariance && ceres_result.ba.correction_covariance);
+  ASSERT_TRUE(direct.ba.correction_evidence && ceres_result.ba.correction_evidence);
   for (int k = 0; k < 6; ++k) {
-    EXPECT_NEAR((*direct.ba.correction_covariance)(k, k), (*ceres_result.ba.correction_covariance)(k, k),
-                0.02 * (*ceres_result.ba.correction_covariance)(k, k)) << k;
+    EXPECT_NEAR(direct.ba.correction_evidence->covariance(k, k), ceres_result.ba.correction_evidence->covariance(k, k),
+                0.02 * ceres_result.ba.correction_evidence->covariance(k, k)) << k;
   }
   // Both moved the cameras: the test compares two solves, not two starts.
   EXPECT_GT(TranslationDifference(direct.world_from_cam[5], dataset.camera_frames[5].world_from_cam), 1e-3);

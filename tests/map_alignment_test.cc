@@ -47,7 +47,8 @@ TEST(MapAlignment, BringsPerturbedCamerasToTheTruth) {
     r_before.push_back(RotationDifferenceDeg(start[i].rotation, truth.rotation));
     r_after.push_back(RotationDifferenceDeg(aligned[i].rotation, truth.rotation));
   }
-  // Measured (seed 4): 2.2 cm / 0.25 deg -> 0.37 cm / 0.024 deg median.
+  // Measured (seed 4): 2.2 cm / 0.25 deg -> 0.30 cm / 0.011 deg median (0.38 / 0.023 with the
+  // last blur level at 1 pixel instead of 0.5).
   EXPECT_LT(Median(t_after), 0.3 * Median(t_before));
   EXPECT_LT(Median(r_after), 0.3 * Median(r_before));
   EXPECT_LT(Median(t_after), 0.005) << Median(t_after);
@@ -59,7 +60,7 @@ TEST(MapAlignment, BringsPerturbedCamerasToTheTruth) {
     in.exposures = exposures;
     return Evaluate(in, EvaluationOptions()).psnr;
   };
-  // Measured: 28.39 -> 31.29 dB, the true poses' 31.29.
+  // Measured: 28.39 -> 31.28 dB, the true poses' 31.29.
   EXPECT_GT(psnr(aligned), psnr(start) + 1.0);
   EXPECT_GT(psnr(aligned), psnr(d.ground_truth->world_from_cam) - 0.05) << psnr(aligned);
 }

@@ -88,14 +88,14 @@ TEST_F(VisualBA, ConvergesFromTenCentimetresAndOneDegreeAndRecoversExposures) {
   // held at identity. Its sigma comes from the per-frame priors: never below the prior's over
   // sqrt(frames) (what all n priors together allow), above it by how little the photometric term
   // holds each frame's own rotation (measured up to 1.27x, the roll at a 0.1 deg prior).
-  ASSERT_TRUE(r.ba.correction_covariance.has_value());
-  EXPECT_LT(r.ba.correction_chi2, VisualBAOptions().extrinsic_min_chi2);
-  EXPECT_TRUE(r.ba.correction_held);
+  ASSERT_TRUE(r.ba.correction_evidence.has_value());
+  EXPECT_LT(r.ba.correction_evidence->chi2, VisualBAOptions().extrinsic_min_chi2);
+  EXPECT_TRUE(r.ba.correction_evidence->held());
   EXPECT_EQ(r.ba.prior_correction.rotation.angularDistance(Eigen::Quaterniond::Identity()), 0.0);
   const double prior_sigma_rad = VisualBAOptions().prior_rotation_deg * M_PI / 180;
   const double frames = double(dataset_->camera_frames.size());
   for (int k = 0; k < 3; ++k) {
-    const double sigma = std::sqrt((*r.ba.correction_covariance)(k, k));
+    const double sigma = std::sqrt(r.ba.correction_evidence->covariance(k, k));
     EXPECT_GT(sigma, 0.99 * prior_sigma_rad / std::sqrt(frames)) << k;
     EXPECT_LT(sigma, 1.5 * prior_sigma_rad / std::sqrt(frames)) << k;
   }

@@ -67,21 +67,24 @@ TEST(VisualRigError, ExtrinsicErrorAndTimeOffsetAreAbsorbedAndRollDoesNotCreep) 
   const Rigid3d true_correction = true_lidar_from_cam.Inverse() * d.rig.cameras[0].lidar_from_cam;
   EXPECT_LT(RotationDifferenceDeg(r.ba.prior_correction.rotation, true_correction.rotation), 0.5);
   // 2 deg is far outside what per-frame noise makes: D is significant and kept (chi-square 1544).
-  EXPECT_GT(r.ba.correction_chi2, 100.0);
-  EXPECT_FALSE(r.ba.correction_held);
-  const double angle = RotationDifferenceDeg(r.ba.estimated_correction.rotation, Eigen::Quaterniond::Identity());
-  EXPECT_NEAR(r.ba.correction_kept, 1 - VisualBAOptions().extrinsic_min_chi2 / r.ba.correction_chi2, 1e-12);
-  EXPECT_NEAR(RotationDifferenceDeg(r.ba.prior_correction.rotation, Eigen::Quaterniond::Identity()),
-              r.ba.correction_kept * angle, 1e-6);
+  ASSERT_TRUE(r.ba.correction_evidence.has_value());
+  const CorrectionEvidence& found = *r.ba.correction_evidence;
+  EXPECT_GT(found.chi2, 100.0);
+  EXPECT_FALSE(found.held());
+  const double angle = RotationDifferenceDeg(found.estimated.rotation, Eigen::Quaterniond::Identity());
+  EXPECT_NEAR(found.kept, 1 - VisualBAOptions().extrinsic_min_chi2 / found.chi2, 1e-12);
+  EXPECT_NEAR(RotationDifferenceDeg(r.ba.prior_correction.rotation, Eigen::Quaterniond::Identity()), found.kept * angle,
+              1e-6);
 
   // The kept fraction is continuous in the evidence: at a threshold of half the chi-square the
   // same solve keeps half of D, and every camera turns back by the other half, no more.
   VisualBAOptions half;
-  half.extrinsic_min_chi2 = r.ba.correction_chi2 / 2;
+  half.extrinsic_min_chi2 = found.chi2 / 2;
   const VisualStageResult h = RunVisualStage(d, lidar, half);
-  EXPECT_NEAR(RotationDifferenceDeg(h.ba.estimated_correction.rotation, r.ba.estimated_correction.rotation), 0, 1e-9);
-  EXPECT_NEAR(h.ba.correction_kept, 0.5, 1e-9);
-  EXPECT_FALSE(h.ba.correction_held);
+  ASSERT_TRUE(h.ba.correction_evidence.has_value());
+  EXPECT_NEAR(RotationDifferenceDeg(h.ba.correction_evidence->estimated.rotation, found.estimated.rotation), 0, 1e-9);
+  EXPECT_NEAR(h.ba.correction_evidence->kept, 0.5, 1e-9);
+  EXPECT_FALSE(h.ba.correction_evidence->held());
   EXPECT_NEAR(RotationDifferenceDeg(h.ba.prior_correction.rotation, Eigen::Quaterniond::Identity()), angle / 2, 1e-6);
   const Rigid3d back = h.ba.prior_correction * r.ba.prior_correction.Inverse();  // cam_from_cam
   for (size_t i = 0; i < gt.size(); ++i) {

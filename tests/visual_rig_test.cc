@@ -133,8 +133,8 @@ TEST_F(VisualRig, RigCorrectionTakesUpAWrongRelativeCalibration) {
   EXPECT_LT(RotationDifferenceDeg(e.rotation, error.rotation.inverse()), 0.05);
   // The data ask for it: its chi-square is far above the threshold, and it was kept.
   ASSERT_EQ(calibrated.ba.rig_correction_evidence.size(), 1u);
-  const VisualBAResult::RigCorrectionEvidence& evidence = calibrated.ba.rig_correction_evidence.begin()->second;
-  EXPECT_FALSE(evidence.held);
+  const CorrectionEvidence& evidence = calibrated.ba.rig_correction_evidence.begin()->second;
+  EXPECT_FALSE(evidence.held());
   EXPECT_GT(evidence.chi2, 10 * o.extrinsic_min_chi2) << evidence.chi2;
   EXPECT_LT(std::sqrt(evidence.covariance(1, 1)) * 180 / M_PI, 0.05);  // a sigma well below the 0.3 deg found
   const Errors left = MedianErrors(calibrated, wrong, 0), all = MedianErrors(calibrated, wrong);
@@ -156,11 +156,12 @@ TEST_F(VisualRig, AnInsignificantRigCorrectionIsHeld) {
   o.extrinsic_min_chi2 = 1e12;
   const VisualStageResult r = RunVisualStage(*stereo_, *lidar_, o);
   ASSERT_EQ(r.ba.rig_correction_evidence.size(), 1u);
-  const VisualBAResult::RigCorrectionEvidence& evidence = r.ba.rig_correction_evidence.begin()->second;
-  EXPECT_TRUE(evidence.held);
+  const CorrectionEvidence& evidence = r.ba.rig_correction_evidence.begin()->second;
+  EXPECT_TRUE(evidence.held());
   EXPECT_GT(RotationDifferenceDeg(evidence.estimated.rotation, Eigen::Quaterniond::Identity()), 0);
   EXPECT_LT(RotationDifferenceDeg(r.ba.rig_corrections.begin()->second.rotation, Eigen::Quaterniond::Identity()), 1e-9);
-  EXPECT_TRUE(r.ba.correction_held);  // D too, by the same threshold
+  ASSERT_TRUE(r.ba.correction_evidence.has_value());
+  EXPECT_TRUE(r.ba.correction_evidence->held());  // D too, by the same threshold
   const Rigid3d calibrated = CalibratedLeftFromRight();
   for (size_t i = 1; i < stereo_->camera_frames.size(); i += 2) {
     const Rigid3d left_from_right = r.world_from_cam[i - 1].Inverse() * r.world_from_cam[i];

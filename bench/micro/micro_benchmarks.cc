@@ -1,11 +1,13 @@
 // Micro-benchmarks of the three hot paths (Google Benchmark; run by bench/micro.sh, never by the
 // tests): the photometric residual + Jacobian per patch size, the BALM2 plane cost + Hessian per
-// plane voxel (by scans in the voxel), and the evaluator's splat renderer.
+// plane voxel (by scans in the voxel), the evaluator's splat renderer and its masked SSIM.
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 
+#include "evaluation/image_metrics.h"
 #include "evaluation/map_renderer.h"
 #include "lidar/plane_cost.h"
 #include "visual/photometric_cost.h"
@@ -136,6 +138,29 @@ void BM_RenderRadianceMap(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * points);
 }
 BENCHMARK(BM_RenderRadianceMap)->ArgsProduct({{100000, 600000}, {0, 1}});
+
+// The evaluation's SSIM of one KITTI-sized image pair, the rendered map covering the lower
+// range(0) percent of the rows (KITTI's renders cover the lower half to two thirds).
+void BM_MaskedSsim(benchmark::State& state) {
+  const int w = 1242, h = 375;
+  ImageRgb8 a, b;
+  a.width = b.width = w, a.height = b.height = h;
+  a.data.resize(size_t(w) * h * 3), b.data.resize(a.data.size());
+  std::mt19937 rng(4);
+  std::uniform_int_distribution<int> u(0, 255), noise(-20, 20);
+  for (size_t k = 0; k < a.data.size(); ++k) {
+    a.data[k] = static_cast<uint8_t>(u(rng));
+    b.data[k] = static_cast<uint8_t>(std::clamp(a.data[k] + noise(rng), 0, 255));
+  }
+  std::vector<uint8_t> valid(size_t(w) * h, 0);
+  const int first_row = h - h * static_cast<int>(state.range(0)) / 100;
+  for (int y = first_row; y < h; ++y) {
+    for (int x = 0; x < w; ++x) valid[size_t(y) * w + x] = (x * 7 + y * 3) % 5 != 0;  // holes, as points leave
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(MaskedSsim(a, b, valid));
+  state.SetItemsProcessed(state.iterations() * size_t(w) * h);
+}
+BENCHMARK(BM_MaskedSsim)->Arg(60)->Arg(100);
 
 }  // namespace
 }  // namespace lvba

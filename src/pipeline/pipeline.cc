@@ -96,19 +96,15 @@ RunResult RunPipeline(const Dataset& dataset, const RunOptions& options, const s
     result.extrinsic_correction = visual->ba.prior_correction;
     // One correction D for every image, so with several cameras it is the first camera's.
     result.refined_lidar_from_cam = d.rig.cameras[0].lidar_from_cam * visual->ba.prior_correction.Inverse();
-    result.extrinsic_correction_covariance = visual->ba.correction_covariance;
-    result.extrinsic_correction_chi2 = visual->ba.correction_chi2;
-    result.extrinsic_correction_held = visual->ba.correction_held;
-    result.extrinsic_correction_kept = visual->ba.correction_kept;
-    result.extrinsic_correction_estimated = visual->ba.estimated_correction;
+    result.extrinsic_correction_evidence = visual->ba.correction_evidence;
+    const CorrectionEvidence evidence_of_d = result.extrinsic_correction_evidence.value_or(CorrectionEvidence());
     char line[200];
     std::snprintf(line, sizeof(line),
                   "visual ba: extrinsic correction %.3f deg, %.4f m (chi-square %.1f, 3 dof: %s %.0f %% of %.3f deg)",
                   RotationDifferenceDeg(result.extrinsic_correction.rotation, Eigen::Quaterniond::Identity()),
-                  result.extrinsic_correction.translation.norm(), result.extrinsic_correction_chi2,
-                  result.extrinsic_correction_held ? "not significant, held at identity," : "kept",
-                  100 * result.extrinsic_correction_kept,
-                  RotationDifferenceDeg(result.extrinsic_correction_estimated.rotation, Eigen::Quaterniond::Identity()));
+                  result.extrinsic_correction.translation.norm(), evidence_of_d.chi2,
+                  evidence_of_d.held() ? "not significant, held at identity," : "kept", 100 * evidence_of_d.kept,
+                  RotationDifferenceDeg(evidence_of_d.estimated.rotation, Eigen::Quaterniond::Identity()));
     log.Info(line);
     const CameraCorrections corrections = RigCameraCorrections(d.rig, visual->ba);
     for (size_t k = 1; k < d.rig.cameras.size(); ++k) {
@@ -125,7 +121,7 @@ RunResult RunPipeline(const Dataset& dataset, const RunOptions& options, const s
                     "visual ba: rig correction of %s: %.3f deg, centre moved (%.4f, %.4f, %.4f) m (chi-square %.1f%s, %.0f %% kept)",
                     c.camera.c_str(), RotationDifferenceDeg(e.rotation, Eigen::Quaterniond::Identity()), centre.x(),
                     centre.y(), centre.z(), c.evidence ? c.evidence->chi2 : 0.0,
-                    c.evidence && c.evidence->held ? ": not significant, held at identity" : "",
+                    c.evidence && c.evidence->held() ? ": not significant, held at identity" : "",
                     c.evidence ? 100 * c.evidence->kept : 100.0);
       log.Info(line);
     }
@@ -153,7 +149,8 @@ RunResult RunPipeline(const Dataset& dataset, const RunOptions& options, const s
       StageClock clock("evaluate final poses", &result.timings, &log);
       result.final = EvaluatePoses(d, result.world_from_lidar, result.world_from_cam, result.exposures,
                                    with_panels("final"), "final", &log);
-      if (options.visual.estimate_extrinsic_correction && !result.extrinsic_correction_held) {
+      if (options.visual.estimate_extrinsic_correction &&
+          !(result.extrinsic_correction_evidence && result.extrinsic_correction_evidence->held())) {
         std::vector<Rigid3d> without = result.world_from_cam;
         for (size_t i = 0; i < without.size(); ++i) without[i] = without[i] * corrections.without_d[d.camera_frames[i].camera];
         result.final_without_correction = EvaluatePoses(d, result.world_from_lidar, without, result.exposures,

@@ -39,21 +39,17 @@ struct RunResult {
   std::vector<int> lidar_fixed_scans;
   // The visual BA's shared prior correction D (cam_from_cam'); lidar_from_cam' = lidar_from_cam * D^-1.
   Rigid3d extrinsic_correction, refined_lidar_from_cam;
-  // D's covariance (tangent: rotation rad, translation m) and its rotation's chi-square from
-  // identity (3 dof), when D was estimated; and the final evaluation with D taken out of every
-  // camera (world_from_cam * D), to show what D is worth to the map.
-  std::optional<Eigen::Matrix<double, 6, 6>> extrinsic_correction_covariance;
-  double extrinsic_correction_chi2 = 0;
-  bool extrinsic_correction_held = false;  // below visual.extrinsic_min_chi2: D taken back out
-  double extrinsic_correction_kept = 1;    // the fraction of the estimate applied (visual.extrinsic_shrink)
-  Rigid3d extrinsic_correction_estimated;  // D as solved, before any hold
+  // D as solved, its covariance and how much of it was kept, when D was estimated; and the final
+  // evaluation with D taken out of every camera (world_from_cam * D), to show what D is worth to
+  // the map.
+  std::optional<CorrectionEvidence> extrinsic_correction_evidence;
   std::optional<EvaluationResult> final_without_correction;
   // A rigid rig's other cameras (visual.rig_rigid): each one's rig correction E relative to the
   // first camera through their calibration (visual_ba.h) and the lidar_from_cam it refines to.
   struct RigCorrection {
     std::string camera;
     Rigid3d correction, refined_lidar_from_cam;
-    std::optional<VisualBAResult::RigCorrectionEvidence> evidence;  // the patch BA's last solve
+    std::optional<CorrectionEvidence> evidence;  // the patch BA's last solve
   };
   std::vector<RigCorrection> rig_corrections;
   std::vector<StageTiming> timings;

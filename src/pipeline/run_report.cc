@@ -78,22 +78,18 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
   // A correction's evidence (D's, each E's): one sigma per camera axis (x right, y down, z
   // forward) of its rotation, the rotation as estimated (also when then held at identity), its
   // chi-square from identity and whether it was held.
-  auto add_evidence = [](const Rigid3d& estimated, const Eigen::Matrix<double, 6, 6>& covariance, double chi2, bool held,
-                         double kept, nlohmann::json* out) {
+  auto add_evidence = [](const CorrectionEvidence& evidence, nlohmann::json* out) {
     nlohmann::json sigma = nlohmann::json::array();
-    for (int k = 0; k < 3; ++k) sigma.push_back(std::sqrt(covariance(k, k)) * 180 / M_PI);
-    const Eigen::AngleAxisd e(estimated.rotation);
+    for (int k = 0; k < 3; ++k) sigma.push_back(std::sqrt(evidence.covariance(k, k)) * 180 / M_PI);
+    const Eigen::AngleAxisd e(evidence.estimated.rotation);
     const Eigen::Vector3d phi = e.angle() * e.axis() * 180 / M_PI;
     (*out)["estimated_rotation_vector_deg"] = {phi.x(), phi.y(), phi.z()};
     (*out)["rotation_sigma_deg"] = sigma;
-    (*out)["chi2"] = chi2;
-    (*out)["held"] = held;
-    (*out)["kept_fraction"] = kept;
+    (*out)["chi2"] = evidence.chi2;
+    (*out)["held"] = evidence.held();
+    (*out)["kept_fraction"] = evidence.kept;
   };
-  if (r.extrinsic_correction_covariance) {
-    add_evidence(r.extrinsic_correction_estimated, *r.extrinsic_correction_covariance, r.extrinsic_correction_chi2,
-                 r.extrinsic_correction_held, r.extrinsic_correction_kept, &j["extrinsic_correction"]);
-  }
+  if (r.extrinsic_correction_evidence) add_evidence(*r.extrinsic_correction_evidence, &j["extrinsic_correction"]);
   for (const RunResult::RigCorrection& c : r.rig_corrections) {
     const Eigen::Matrix4d rows = c.refined_lidar_from_cam.ToMatrix4d().transpose();
     const Eigen::Vector3d centre = -(c.correction.rotation.inverse() * c.correction.translation);
@@ -103,8 +99,7 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
          {"centre_moved_m", {centre.x(), centre.y(), centre.z()}},
          {"refined_lidar_from_cam_row_major", std::vector<double>(rows.data(), rows.data() + 16)}});
     if (c.evidence) {
-      add_evidence(c.evidence->estimated, c.evidence->covariance, c.evidence->chi2, c.evidence->held,
-                   c.evidence->kept, &j["rig_corrections"].back());
+      add_evidence(*c.evidence, &j["rig_corrections"].back());
     }
   }
   if (r.final_without_correction) {

@@ -29,8 +29,11 @@ struct MapAlignmentOptions {
   double voxel_size = 0.05;  // metres; the judge's map voxel
   double min_depth = 0.5;    // metres in front of the camera
   // Gaussian blur (pixels) of each level, coarse to fine: the first widens the basin for the
-  // patch BA's residual misalignment, the last sets the precision.
-  std::vector<double> blur_sigmas = {2.0, 1.0};
+  // patch BA's residual misalignment, the last sets the precision. A blur of sigma pixels is a
+  // different width in metres in each view, and the alignment pays for it with a bias along the
+  // optical axis (from the true poses, unheld: 1.7 cm at 2, 0.6 at 1, 0.2 at 0.5): 0.5 at the end
+  // put simulated cameras 10-40 % nearer the truth than 1 at the same cost (docs/method.md).
+  std::vector<double> blur_sigmas = {2.0, 0.5};
   int rounds_per_level = 2;  // colour the map, then align every image, this many times per level
   int max_iterations = 10;   // LM iterations per image and round
   double huber = 12.0;       // 8-bit levels, on a voxel's 3-channel residual norm

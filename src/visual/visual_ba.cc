@@ -434,6 +434,8 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
   const int top = std::min(options.pyramid_levels, frames.pyramids.empty() ? 1 : frames.pyramids[0].NumLevels()) - 1;
   Progress progress("visual ba: level x outer iteration", size_t(top + 1) * options.outer_iterations);
   bool first = true;
+  std::optional<Eigen::Matrix<double, 6, 6>> correction_covariance;  // of the last solve
+  std::map<camera_t, Eigen::Matrix<double, 6, 6>> rig_correction_covariances;
   for (int level = top; level >= 0; --level) {
     for (int outer = 0; outer < options.outer_iterations; ++outer) {
       const std::vector<ScenePoint> points = GenerateScenePoints(frames, result.cam_from_world, level, options);
@@ -448,11 +450,8 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
       if (first) result.initial_cost = report.initial_cost, first = false;
       result.final_cost = report.final_cost;
       result.noise = report.noise;
-      result.correction_covariance = report.correction_covariance;
-      result.rig_correction_evidence.clear();
-      for (const auto& [camera, covariance] : report.rig_correction_covariances) {
-        result.rig_correction_evidence[camera].covariance = covariance;
-      }
+      correction_covariance = report.correction_covariance;
+      rig_correction_covariances = report.rig_correction_covariances;
       result.iterations += report.iterations;
       result.local_points = points.size();
       result.global_points = std::count_if(points.begin(), points.end(), [](const ScenePoint& p) { return p.global; });
@@ -474,41 +473,25 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
   } else {
     for (size_t i = 0; i < n; ++i) groups.push_back({i});
   }
-  // D and each E are kept only as far as the data ask for them (chi-square of the rotation, 3 dof):
-  // none below extrinsic_min_chi2, and above it all or (extrinsic_shrink) a fraction growing with
-  // the evidence.
-  auto rotation_chi2 = [](const Rigid3d& correction, const Eigen::Matrix<double, 6, 6>& covariance) {
-    const Eigen::AngleAxisd d(correction.rotation);
-    const Eigen::Vector3d phi = d.angle() * d.axis();
-    return phi.dot(covariance.topLeftCorner<3, 3>().ldlt().solve(phi));
-  };
-  auto kept_fraction = [&](double chi2) {
-    if (chi2 < options.extrinsic_min_chi2) return 0.0;
-    return options.extrinsic_shrink && chi2 > 0 ? 1.0 - options.extrinsic_min_chi2 / chi2 : 1.0;
-  };
+  // D and each E are kept only as far as the data ask for them (correction_evidence.h).
   bool followers_moved = false;
-  for (auto& [camera, evidence] : result.rig_correction_evidence) {
-    evidence.estimated = result.rig_corrections.at(camera);
-    evidence.chi2 = rotation_chi2(evidence.estimated, evidence.covariance);
-    evidence.kept = kept_fraction(evidence.chi2);
-    evidence.held = evidence.kept == 0;
-    if (evidence.kept < 1) {
-      result.rig_corrections[camera] =
-          evidence.held ? Rigid3d() : InterpolateRigid3d(Rigid3d(), evidence.estimated, evidence.kept);
+  for (const auto& [camera, covariance] : rig_correction_covariances) {
+    const CorrectionEvidence e = WeighCorrection(result.rig_corrections.at(camera), covariance,
+                                                 options.extrinsic_min_chi2, options.extrinsic_shrink);
+    result.rig_correction_evidence[camera] = e;
+    if (e.kept < 1) {
+      result.rig_corrections[camera] = e.Applied();
       followers_moved = true;
     }
   }
-  if (result.correction_covariance) {
-    result.correction_chi2 = rotation_chi2(result.prior_correction, *result.correction_covariance);
-    result.estimated_correction = result.prior_correction;
-    result.correction_kept = kept_fraction(result.correction_chi2);
-    result.correction_held = result.correction_kept == 0;
-    if (result.correction_kept < 1) {
-      const Rigid3d kept = result.correction_held ? Rigid3d()
-                                                  : InterpolateRigid3d(Rigid3d(), result.prior_correction, result.correction_kept);
-      const Rigid3d change = kept * result.prior_correction.Inverse();
+  if (correction_covariance) {
+    const CorrectionEvidence e = WeighCorrection(result.prior_correction, *correction_covariance,
+                                                 options.extrinsic_min_chi2, options.extrinsic_shrink);
+    result.correction_evidence = e;
+    if (e.kept < 1) {
+      const Rigid3d change = e.Applied() * result.prior_correction.Inverse();
       for (Rigid3d& pose : result.cam_from_world) pose = change * pose;
-      result.prior_correction = kept;
+      result.prior_correction = e.Applied();
       followers_moved = true;
     }
   }

@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 
 #include "scene/reconstruction.h"
+#include "visual/correction_evidence.h"
 #include "visual/photometric_noise.h"
 #include "visual/scene_points.h"
 #include "visual/visual_ba_options.h"
@@ -94,31 +95,18 @@ struct VisualBAResult {
   // A rigid rig's corrections E of its follower cameras (cam_from_cam' relative to the shot's
   // leader through their calibration; pose_prior.h's MakeRigTieCost).
   std::map<camera_t, Rigid3d> rig_corrections;
-  // Each E's evidence, tested as D's (extrinsic_min_chi2 on its rotation): E as solved, its
-  // covariance, chi-square, and whether it was held at identity (its camera's images then follow
-  // their leaders through the calibration alone).
-  struct RigCorrectionEvidence {
-    Rigid3d estimated;
-    Eigen::Matrix<double, 6, 6> covariance;
-    double chi2 = 0;
-    bool held = false;  // kept fraction 0
-    double kept = 1;    // the fraction of the estimate applied (VisualBAOptions::extrinsic_shrink)
-  };
-  std::map<camera_t, RigCorrectionEvidence> rig_correction_evidence;
+  // Each E as solved and how much of it was kept, tested as D is (extrinsic_min_chi2 on its
+  // rotation); a held E leaves its camera's images following their leaders through the
+  // calibration alone.
+  std::map<camera_t, CorrectionEvidence> rig_correction_evidence;
   Reconstruction scene;                 // the last level's scene points as points3D
   size_t local_points = 0, global_points = 0, residual_blocks = 0;
   int iterations = 0;
   double initial_cost = 0, final_cost = 0;
   PhotometricNoise noise;                // of the last solve (full resolution)
-  // D's covariance from the last solve (AdjusterReport), and the squared Mahalanobis distance of
-  // its rotation from identity (chi-square, 3 degrees of freedom): how strongly the data ask for D.
-  std::optional<Eigen::Matrix<double, 6, 6>> correction_covariance;
-  double correction_chi2 = 0;
-  // True when D fell short of extrinsic_min_chi2 and was taken back out (prior_correction is then
-  // identity and the cameras carry no common correction).
-  bool correction_held = false;
-  double correction_kept = 1;    // the fraction of the estimate applied (VisualBAOptions::extrinsic_shrink)
-  Rigid3d estimated_correction;  // D as solved, before any hold
+  // D as solved, its covariance from the last solve (AdjusterReport) and how much of it was kept
+  // (prior_correction is the kept part); empty when D was not estimated.
+  std::optional<CorrectionEvidence> correction_evidence;
   std::vector<uint32_t> flagged_frames;  // kept their input pose (guard)
   // Set when no frame could be refined (no scene points: textureless images or no plane points):
   // every pose is the input pose and the run is degraded.
