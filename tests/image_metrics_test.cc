@@ -65,9 +65,11 @@ TEST(ImageMetrics, SsimMatchesTheFormulaEvaluatedDirectly) {
   for (uint8_t& v : b.data) v = static_cast<uint8_t>(std::clamp(int(v) + int(rng() % 41) - 20, 0, 255));
   std::vector<uint8_t> valid(23 * 17, 1);
   for (size_t k = 0; k < valid.size(); k += 7) valid[k] = 0;  // holes, as in a sparse rendering
-  EXPECT_NEAR(MaskedSsim(a, b, valid), NaiveMaskedSsim(a, b, valid), 1e-9);
+  // The filter runs in single precision (measured 2e-8 off the double-precision formula); runs
+  // report SSIM to four decimals.
+  EXPECT_NEAR(MaskedSsim(a, b, valid), NaiveMaskedSsim(a, b, valid), 1e-6);
   std::vector<uint8_t> all(23 * 17, 1);
-  EXPECT_NEAR(MaskedSsim(a, b, all), NaiveMaskedSsim(a, b, all), 1e-9);
+  EXPECT_NEAR(MaskedSsim(a, b, all), NaiveMaskedSsim(a, b, all), 1e-6);
 }
 
 TEST(ImageMetrics, SsimIsOneForIdenticalAndFallsWithNoise) {
