@@ -188,7 +188,7 @@ std::vector<uint32_t> VisibleTargets(const std::vector<Target>& targets, const C
 // Cost of `visible` at a pose; with `h`/`g`, also the Gauss-Newton system of the left perturbation
 // (phi, rho) of cam_from_world; with `squared_norms`, each in-image residual's |r|^2. A target
 // that leaves the image costs as a residual of 2 * huber.
-double Linearise(const std::vector<Target>& targets, const std::vector<uint32_t>& visible, const FloatImage& image,
+double Linearise(const std::vector<Target>& visible, const FloatImage& image,
                  const Camera& camera, double exposure, const Rigid3d& cam_from_world, const MapAlignmentOptions& options,
                  Matrix6d* h, Vector6d* g, std::vector<double>* squared_norms = nullptr) {
   const double k = options.huber;
@@ -196,8 +196,8 @@ double Linearise(const std::vector<Target>& targets, const std::vector<uint32_t>
   if (h != nullptr) h->setZero(), g->setZero();
   double cost = 0;
   const Eigen::Matrix3d rotation = cam_from_world.rotation.toRotationMatrix();
-  for (uint32_t t : visible) {
-    const Eigen::Vector3d pc = rotation * targets[t].xyz + cam_from_world.translation;
+  for (const Target& target : visible) {
+    const Eigen::Vector3d pc = rotation * target.xyz + cam_from_world.translation;
     if (pc.z() < options.min_depth) {
       cost += outside;
       continue;
@@ -209,19 +209,25 @@ double Linearise(const std::vector<Target>& targets, const std::vector<uint32_t>
       cost += outside;
       continue;
     }
-    const Eigen::Vector3d r = value - exposure * targets[t].radiance;
+    const Eigen::Vector3d r = value - exposure * target.radiance;
     const double norm = r.norm();
     cost += HuberCost(norm, k);
     if (squared_norms != nullptr) squared_norms->push_back(norm * norm);
     if (h == nullptr) continue;
-    Eigen::Matrix<double, 3, 2> d_value_d_px;
-    d_value_d_px << dx, dy;
-    Eigen::Matrix<double, 3, 6> d_pc_d_xi;
-    d_pc_d_xi << -SkewSymmetric(pc), Eigen::Matrix3d::Identity();
-    const Eigen::Matrix<double, 3, 6> j = d_value_d_px * d_px_d_pc * d_pc_d_xi;
+    // The three channels share the projection's Jacobian p = d px / d (phi, rho) (2 x 6; its
+    // rotation part -d_px_d_pc [pc]x row by row is pc x row), so J = [dx dy] p and
+    // J^T J = p^T (G^T G) p with the 2 x 2 G^T G of the image gradients: a third of the products.
+    Eigen::Matrix<double, 2, 6> p;
+    p.rightCols<3>() = d_px_d_pc;
+    p.block<1, 3>(0, 0) = pc.cross(Eigen::Vector3d(d_px_d_pc.row(0).transpose())).transpose();
+    p.block<1, 3>(1, 0) = pc.cross(Eigen::Vector3d(d_px_d_pc.row(1).transpose())).transpose();
     const double w = HuberWeight(norm, k);
-    h->noalias() += w * j.transpose() * j;
-    g->noalias() += w * j.transpose() * r;
+    Eigen::Matrix2d gtg;
+    gtg(0, 0) = w * dx.squaredNorm(), gtg(1, 1) = w * dy.squaredNorm();
+    gtg(0, 1) = gtg(1, 0) = w * dx.dot(dy);
+    const Eigen::Vector2d gtr(w * dx.dot(r), w * dy.dot(r));
+    h->noalias() += p.transpose().lazyProduct(gtg.lazyProduct(p));
+    g->noalias() += p.transpose().lazyProduct(gtr);
   }
   return cost;
 }
@@ -276,7 +282,9 @@ ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignment
     const Camera* camera;
     double exposure, weight;
     Matrix6d adjoint;
-    std::vector<uint32_t> visible;
+    // The voxels it sees, copied in pixel order: every LM pass reads them in sequence (read
+    // through their indices, the scattered loads of the voxels took a third of the stage).
+    std::vector<Target> visible;
   };
   std::vector<Active> active;
   for (size_t k = 0; k < m; ++k) {
@@ -286,8 +294,10 @@ ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignment
     std::vector<int> winner;
     Active a{&member, k, &images[i], input.cameras[i], input.exposures[i], 1.0,
              LeftPerturbationAdjoint(member.from_leader), {}};
-    a.visible =
-        VisibleTargets(member.targets, *a.camera, member.from_leader * out.pose, options.min_depth, stride, &depth, &winner);
+    for (uint32_t t :
+         VisibleTargets(member.targets, *a.camera, member.from_leader * out.pose, options.min_depth, stride, &depth, &winner)) {
+      a.visible.push_back(member.targets[t]);
+    }
     out.visible[k] = a.visible.size();
     if (a.visible.size() < size_t(options.min_voxels)) continue;
     // The photometric term in units of its own noise: the measured residual variance per channel
@@ -296,7 +306,7 @@ ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignment
     // against it: it holds the directions the map does not observe (along a straight street).
     if (prior != nullptr) {
       std::vector<double> squared;
-      Linearise(member.targets, a.visible, *a.image, *a.camera, a.exposure, member.from_leader * out.pose, options, nullptr,
+      Linearise(a.visible, *a.image, *a.camera, a.exposure, member.from_leader * out.pose, options, nullptr,
                 nullptr, &squared);
       if (squared.empty()) continue;
       std::nth_element(squared.begin(), squared.begin() + squared.size() / 2, squared.end());
@@ -318,7 +328,7 @@ ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignment
     for (const Active& a : active) {
       Matrix6d hk;
       Vector6d gk;
-      const double ck = Linearise(a.member->targets, a.visible, *a.image, *a.camera, a.exposure,
+      const double ck = Linearise(a.visible, *a.image, *a.camera, a.exposure,
                                   a.member->from_leader * pose, options, h != nullptr ? &hk : nullptr, &gk);
       c += a.weight * ck;
       if (per_member != nullptr) (*per_member)[a.index] = ck / a.visible.size();
