@@ -294,10 +294,10 @@ ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignment
     std::vector<int> winner;
     Active a{&member, k, &images[i], input.cameras[i], input.exposures[i], 1.0,
              LeftPerturbationAdjoint(member.from_leader), {}};
-    for (uint32_t t :
-         VisibleTargets(member.targets, *a.camera, member.from_leader * out.pose, options.min_depth, stride, &depth, &winner)) {
-      a.visible.push_back(member.targets[t]);
-    }
+    const std::vector<uint32_t> visible =
+        VisibleTargets(member.targets, *a.camera, member.from_leader * out.pose, options.min_depth, stride, &depth, &winner);
+    a.visible.reserve(visible.size());
+    for (uint32_t t : visible) a.visible.push_back(member.targets[t]);
     out.visible[k] = a.visible.size();
     if (a.visible.size() < size_t(options.min_voxels)) continue;
     // The photometric term in units of its own noise: the measured residual variance per channel
