@@ -23,9 +23,9 @@ std::vector<float> GaussianKernel() {
 // Separable Gaussian filter with zero outside the image (the mask carries the normalisation), from
 // `in` into `out` through `tmp` (all w * h). Only rows with `rows[y]` set are written to `out`
 // (SSIM reads no others), and input rows without `rows` within the kernel radius are zero by the
-// mask and skipped. Each pass adds one kernel tap at a time over a whole row, so the inner loops
-// are contiguous and vectorise; every pixel still sums its taps in the same order (lowest offset
-// first). Single precision: four lanes per instruction instead of two, and the values it sums are
+// mask and skipped. Each pass adds one pair of kernel taps (-d and +d) at a time over a whole
+// row, so the inner loops are contiguous and vectorise, and every pixel sums in the same order
+// (the centre, then outwards). Single precision: four lanes per instruction instead of two, and the values it sums are
 // centred 8-bit levels (SSIM's moments are differences of these sums, see MaskedSsim).
 void Blur(const float* in, float* out, float* tmp, int w, int h, const std::vector<float>& kernel,
           const std::vector<char>& rows, const std::vector<char>& near_rows) {
@@ -35,22 +35,35 @@ void Blur(const float* in, float* out, float* tmp, int w, int h, const std::vect
     float* dst = tmp + size_t(y) * w;
     std::fill(dst, dst + w, 0.0f);
     const float* src = in + size_t(y) * w;
-    for (int d = -kRadius; d <= kRadius; ++d) {
-      const float k = kernel[d + kRadius];
-      const int begin = std::max(0, -d), end = std::min(w, w - d);
-      for (int x = begin; x < end; ++x) dst[x] += k * src[x + d];
+    // The kernel is symmetric: the taps at -d and +d share one product where both lie inside
+    // the row (the interior), and the border pixels take theirs one at a time.
+    for (int x = 0; x < w; ++x) dst[x] = kernel[kRadius] * src[x];
+    for (int d = 1; d <= kRadius; ++d) {
+      const float k = kernel[kRadius + d];
+      for (int x = d; x < w - d; ++x) dst[x] += k * (src[x - d] + src[x + d]);
+      for (int x = 0; x < std::min(d, w); ++x) {
+        if (x + d < w) dst[x] += k * src[x + d];
+      }
+      for (int x = std::max(w - d, d); x < w; ++x) {
+        if (x - d >= 0) dst[x] += k * src[x - d];
+      }
     }
   }
   for (int y = 0; y < h; ++y) {
     if (!rows[y]) continue;
     float* dst = out + size_t(y) * w;
-    std::fill(dst, dst + w, 0.0f);
-    for (int d = -kRadius; d <= kRadius; ++d) {
-      const int yy = y + d;
-      if (yy < 0 || yy >= h) continue;
-      const float k = kernel[d + kRadius];
-      const float* src = tmp + size_t(yy) * w;
-      for (int x = 0; x < w; ++x) dst[x] += k * src[x];
+    const float* centre = tmp + size_t(y) * w;
+    for (int x = 0; x < w; ++x) dst[x] = kernel[kRadius] * centre[x];
+    for (int d = 1; d <= kRadius; ++d) {
+      const float k = kernel[kRadius + d];
+      const float* above = y - d >= 0 ? tmp + size_t(y - d) * w : nullptr;
+      const float* below = y + d < h ? tmp + size_t(y + d) * w : nullptr;
+      if (above != nullptr && below != nullptr) {
+        for (int x = 0; x < w; ++x) dst[x] += k * (above[x] + below[x]);
+      } else if (above != nullptr || below != nullptr) {
+        const float* src = above != nullptr ? above : below;
+        for (int x = 0; x < w; ++x) dst[x] += k * src[x];
+      }
     }
   }
 }
