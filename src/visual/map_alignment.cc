@@ -28,6 +28,11 @@ struct VoxelGrid {
   std::vector<Eigen::Vector3d> centre;
   std::vector<Eigen::Vector3f> centre_f;  // the same, for the fast field-of-view cull
   std::vector<std::vector<uint32_t>> voxel_of;  // per scan, per point
+  // Bounding boxes of each run of kChunk consecutive voxels. Voxels are numbered as the scans
+  // first hit them, so a run is a narrow sector of one sweep, and a camera sees few of them: a
+  // run wholly outside its view is skipped without testing its voxels.
+  static constexpr size_t kChunk = 1024;
+  std::vector<Eigen::AlignedBox3f> chunks;
 };
 
 VoxelGrid BuildGrid(const MapAlignmentInput& input, double voxel_size) {
@@ -49,6 +54,10 @@ VoxelGrid BuildGrid(const MapAlignmentInput& input, double voxel_size) {
   }
   for (size_t v = 0; v < grid.centre.size(); ++v) grid.centre[v] /= counts[v];
   for (const Eigen::Vector3d& c : grid.centre) grid.centre_f.push_back(c.cast<float>());
+  for (size_t v = 0; v < grid.centre_f.size(); ++v) {
+    if (v % VoxelGrid::kChunk == 0) grid.chunks.emplace_back(grid.centre_f[v], grid.centre_f[v]);
+    grid.chunks.back().extend(grid.centre_f[v]);
+  }
   return grid;
 }
 
@@ -70,6 +79,20 @@ class FieldOfView {
   bool Contains(const Eigen::Vector3f& pc, double min_depth) const {
     const float z = pc.z();
     return z >= min_depth && pc.x() >= x_min_ * z && pc.x() <= x_max_ * z && pc.y() >= y_min_ * z && pc.y() <= y_max_ * z;
+  }
+  // False only when no point of the world box can pass Contains: the cone is the intersection of
+  // five half-spaces, and a box whose eight corners all lie outside one of them lies outside it.
+  bool MayContain(const Eigen::AlignedBox3f& box, const Eigen::Matrix3f& rotation, const Eigen::Vector3f& translation,
+                  double min_depth) const {
+    bool in[5] = {false, false, false, false, false};
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3f pc = rotation * box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(c)) + translation;
+      const float z = pc.z();
+      in[0] |= z >= min_depth;
+      in[1] |= pc.x() >= x_min_ * z, in[2] |= pc.x() <= x_max_ * z;
+      in[3] |= pc.y() >= y_min_ * z, in[4] |= pc.y() <= y_max_ * z;
+    }
+    return in[0] && in[1] && in[2] && in[3] && in[4];
   }
 
  private:
@@ -485,6 +508,11 @@ MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std:
         const std::vector<MapColours::Share>& own = colours.own[i];
         size_t next_own = 0;  // the first own share with voxel >= v
         for (size_t v = 0; v < grid.centre.size(); ++v) {
+          if (v % VoxelGrid::kChunk == 0 &&
+              !fov.MayContain(grid.chunks[v / VoxelGrid::kChunk], rotation_f, translation_f, options.min_depth)) {
+            v += VoxelGrid::kChunk - 1;
+            continue;
+          }
           if (colours.count[v] == 0) continue;
           if (!fov.Contains(rotation_f * grid.centre_f[v] + translation_f, options.min_depth)) continue;
           const Eigen::Vector3d pc = rotation * grid.centre[v] + result.cam_from_world[i].translation;
