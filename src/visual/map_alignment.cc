@@ -120,7 +120,9 @@ struct MapColours {
   std::vector<std::vector<Share>> own;  // per image, sorted by voxel (walked alongside the voxels)
 };
 
-MapColours ColourMap(const MapAlignmentInput& input, const VoxelGrid& grid, const std::vector<FloatImage>& images,
+// Each scan's images are blurred as the scan needs them (and dropped after): holding every image
+// of a level blurred in floats was the stage's largest memory (285 MB on KITTI's 51 images).
+MapColours ColourMap(const MapAlignmentInput& input, const VoxelGrid& grid, double blur_sigma,
                      const std::vector<Rigid3d>& cam_from_world, const MapAlignmentOptions& options) {
   struct Sample {
     uint32_t voxel, image;
@@ -132,14 +134,17 @@ MapColours ColourMap(const MapAlignmentInput& input, const VoxelGrid& grid, cons
   for (long s = 0; s < scans; ++s) {
     const std::vector<Eigen::Vector3f>& scan = *input.scans_world[s];
     const std::vector<size_t>& shot = input.scan_images[s];
+    std::vector<FloatImage> images;  // the shot's, blurred
+    for (size_t c : shot) images.push_back(Blurred(*input.images[c], blur_sigma));
     for (size_t k = 0; k < scan.size(); ++k) {
       const Eigen::Vector3d x = scan[k].cast<double>();
-      for (size_t c : shot) {
+      for (size_t j = 0; j < shot.size(); ++j) {
+        const size_t c = shot[j];
         const Eigen::Vector3d pc = cam_from_world[c] * x;
         if (pc.z() < options.min_depth) continue;
         const Eigen::Vector2d px = input.cameras[c]->ImgFromCam(pc);
         Eigen::Vector3d value;
-        if (!images[c].Sample(px.x(), px.y(), &value)) continue;
+        if (!images[j].Sample(px.x(), px.y(), &value)) continue;
         per_scan[s].push_back({grid.voxel_of[s][k], static_cast<uint32_t>(c), value / input.exposures[c]});
         break;
       }
@@ -261,6 +266,7 @@ struct ShotMember {
   size_t image = 0;
   std::vector<Target> targets;  // the other images' colours in front of it
   Rigid3d from_leader;          // its cam_from_world = from_leader * the leader's
+  FloatImage blurred;           // its image at the level's blur
 };
 
 struct ShotOutcome {
@@ -283,9 +289,8 @@ Vector6d PriorResidual(const Rigid3d& pose, const Rigid3d& prior, const MapAlign
 
 // LM on the leader's pose over every member's voxels (a member's Gauss-Newton system reaches the
 // leader through LeftPerturbationAdjoint), with the leader's prior.
-ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignmentInput& input,
-                      const std::vector<FloatImage>& images, const Rigid3d& start, const Rigid3d* prior, double blur_sigma,
-                      const MapAlignmentOptions& options) {
+ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignmentInput& input, const Rigid3d& start,
+                      const Rigid3d* prior, double blur_sigma, const MapAlignmentOptions& options) {
   ShotOutcome out;
   out.pose = start;
   const size_t m = members.size();
@@ -315,7 +320,7 @@ ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignment
     const size_t i = member.image;
     std::vector<float> depth;
     std::vector<int> winner;
-    Active a{&member, k, &images[i], input.cameras[i], input.exposures[i], 1.0,
+    Active a{&member, k, &member.blurred, input.cameras[i], input.exposures[i], 1.0,
              LeftPerturbationAdjoint(member.from_leader), {}};
     const std::vector<uint32_t> visible =
         VisibleTargets(member.targets, *a.camera, member.from_leader * out.pose, options.min_depth, stride, &depth, &winner);
@@ -491,11 +496,8 @@ MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std:
   std::vector<double> cost_before(n, 0), cost_after(n, 0);
   Progress progress("alignment: shots aligned to the coloured map", groups.size() * levels * options.rounds_per_level);
   for (int level = 0; level < levels; ++level) {
-    std::vector<FloatImage> images(n);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (long i = 0; i < static_cast<long>(n); ++i) images[i] = Blurred(*input.images[i], options.blur_sigmas[level]);
     for (int round = 0; round < options.rounds_per_level; ++round) {
-      const MapColours colours = ColourMap(input, grid, images, result.cam_from_world, options);
+      const MapColours colours = ColourMap(input, grid, options.blur_sigmas[level], result.cam_from_world, options);
       // The other images' colours of every voxel in front of camera i.
       auto targets_of = [&](size_t i) {
         std::vector<Target> targets;
@@ -532,10 +534,11 @@ MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std:
       for (long s = 0; s < static_cast<long>(groups.size()); ++s) {
         const std::vector<size_t>& group = groups[s];
         std::vector<ShotMember> members;
-        for (size_t i : group) members.push_back({i, targets_of(i), from_leader[i]});
+        for (size_t i : group) {
+          members.push_back({i, targets_of(i), from_leader[i], Blurred(*input.images[i], options.blur_sigmas[level])});
+        }
         const Rigid3d* prior = input.prior_cam_from_world.empty() ? nullptr : &input.prior_cam_from_world[group[0]];
-        outcomes[s] = AlignShot(members, input, images, result.cam_from_world[group[0]], prior, options.blur_sigmas[level],
-                                options);
+        outcomes[s] = AlignShot(members, input, result.cam_from_world[group[0]], prior, options.blur_sigmas[level], options);
         progress.Tick();
       }
       for (size_t s = 0; s < groups.size(); ++s) {
