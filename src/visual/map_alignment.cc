@@ -187,15 +187,27 @@ struct Target {
   Eigen::Vector3d radiance;  // the other images' mean
 };
 
-// The targets nearest the camera per pixel (the judge's one-pixel z-buffer).
-std::vector<uint32_t> VisibleTargets(const std::vector<Target>& targets, const Camera& camera, const Rigid3d& cam_from_world,
-                                     double min_depth, int stride, std::vector<float>* depth, std::vector<int>* winner) {
+// The mean radiance of voxel v over the images other than `image`.
+Eigen::Vector3d OthersRadiance(const MapColours& colours, size_t image, uint32_t v) {
+  uint32_t count = colours.count[v];
+  Eigen::Vector3d sum = colours.sum[v];
+  const std::vector<MapColours::Share>& own = colours.own[image];
+  auto it = std::lower_bound(own.begin(), own.end(), v, [](const MapColours::Share& a, uint32_t b) { return a.voxel < b; });
+  if (it != own.end() && it->voxel == v) count -= it->count, sum -= it->sum;
+  return sum / count;
+}
+
+// Positions into `voxels` of the voxels nearest the camera per pixel (the judge's one-pixel
+// z-buffer).
+std::vector<uint32_t> VisibleTargets(const std::vector<uint32_t>& voxels, const VoxelGrid& grid, const Camera& camera,
+                                     const Rigid3d& cam_from_world, double min_depth, int stride, std::vector<float>* depth,
+                                     std::vector<int>* winner) {
   const int w = static_cast<int>(camera.width), h = static_cast<int>(camera.height);
   depth->assign(size_t(w) * h, std::numeric_limits<float>::infinity());
   winner->assign(size_t(w) * h, -1);
   const Eigen::Matrix3d rotation = cam_from_world.rotation.toRotationMatrix();
-  for (size_t i = 0; i < targets.size(); ++i) {
-    const Eigen::Vector3d pc = rotation * targets[i].xyz + cam_from_world.translation;
+  for (size_t i = 0; i < voxels.size(); ++i) {
+    const Eigen::Vector3d pc = rotation * grid.centre[voxels[i]] + cam_from_world.translation;
     if (pc.z() < min_depth) continue;
     const Eigen::Vector2d px = camera.ImgFromCam(pc);
     if (!(px.x() >= 0 && px.y() >= 0 && px.x() < w && px.y() < h)) continue;
@@ -264,8 +276,10 @@ double Linearise(const std::vector<Target>& visible, const FloatImage& image,
 // One image of a shot that moves as one (a rigid rig's shot; or an image alone).
 struct ShotMember {
   size_t image = 0;
-  std::vector<Target> targets;  // the other images' colours in front of it
-  Rigid3d from_leader;          // its cam_from_world = from_leader * the leader's
+  // The voxels in front of it that other images colour (their colours: OthersRadiance); ids,
+  // not the voxels themselves, since a camera's view cone holds about a million of them.
+  std::vector<uint32_t> candidates;
+  Rigid3d from_leader;  // its cam_from_world = from_leader * the leader's
   FloatImage blurred;           // its image at the level's blur
 };
 
@@ -289,8 +303,9 @@ Vector6d PriorResidual(const Rigid3d& pose, const Rigid3d& prior, const MapAlign
 
 // LM on the leader's pose over every member's voxels (a member's Gauss-Newton system reaches the
 // leader through LeftPerturbationAdjoint), with the leader's prior.
-ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignmentInput& input, const Rigid3d& start,
-                      const Rigid3d* prior, double blur_sigma, const MapAlignmentOptions& options) {
+ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignmentInput& input, const VoxelGrid& grid,
+                      const MapColours& colours, const Rigid3d& start, const Rigid3d* prior, double blur_sigma,
+                      const MapAlignmentOptions& options) {
   ShotOutcome out;
   out.pose = start;
   const size_t m = members.size();
@@ -322,10 +337,13 @@ ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignment
     std::vector<int> winner;
     Active a{&member, k, &member.blurred, input.cameras[i], input.exposures[i], 1.0,
              LeftPerturbationAdjoint(member.from_leader), {}};
-    const std::vector<uint32_t> visible =
-        VisibleTargets(member.targets, *a.camera, member.from_leader * out.pose, options.min_depth, stride, &depth, &winner);
+    const std::vector<uint32_t> visible = VisibleTargets(member.candidates, grid, *a.camera, member.from_leader * out.pose,
+                                                         options.min_depth, stride, &depth, &winner);
     a.visible.reserve(visible.size());
-    for (uint32_t t : visible) a.visible.push_back(member.targets[t]);
+    for (uint32_t t : visible) {
+      const uint32_t v = member.candidates[t];
+      a.visible.push_back({grid.centre[v], OthersRadiance(colours, i, v)});
+    }
     out.visible[k] = a.visible.size();
     if (a.visible.size() < size_t(options.min_voxels)) continue;
     // The photometric term in units of its own noise: the measured residual variance per channel
@@ -498,9 +516,9 @@ MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std:
   for (int level = 0; level < levels; ++level) {
     for (int round = 0; round < options.rounds_per_level; ++round) {
       const MapColours colours = ColourMap(input, grid, options.blur_sigmas[level], result.cam_from_world, options);
-      // The other images' colours of every voxel in front of camera i.
-      auto targets_of = [&](size_t i) {
-        std::vector<Target> targets;
+      // The voxels in front of camera i that other images colour.
+      auto candidates_of = [&](size_t i) {
+        std::vector<uint32_t> candidates;
         const Eigen::Matrix3d rotation = result.cam_from_world[i].rotation.toRotationMatrix();
         const Camera& camera = *input.cameras[i];
         const double margin = 0.1 * std::max(camera.width, camera.height);
@@ -521,13 +539,11 @@ MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std:
           const Eigen::Vector2d px = camera.ImgFromCam(pc);
           if (px.x() < -margin || px.y() < -margin || px.x() > camera.width + margin || px.y() > camera.height + margin) continue;
           uint32_t count = colours.count[v];
-          Eigen::Vector3d sum = colours.sum[v];
           while (next_own < own.size() && own[next_own].voxel < v) ++next_own;
-          if (next_own < own.size() && own[next_own].voxel == v) count -= own[next_own].count, sum -= own[next_own].sum;
-          if (count == 0) continue;
-          targets.push_back({grid.centre[v], sum / count});
+          if (next_own < own.size() && own[next_own].voxel == v) count -= own[next_own].count;
+          if (count > 0) candidates.push_back(static_cast<uint32_t>(v));
         }
-        return targets;
+        return candidates;
       };
       std::vector<ShotOutcome> outcomes(groups.size());
 #pragma omp parallel for schedule(dynamic, 1)
@@ -535,10 +551,11 @@ MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std:
         const std::vector<size_t>& group = groups[s];
         std::vector<ShotMember> members;
         for (size_t i : group) {
-          members.push_back({i, targets_of(i), from_leader[i], Blurred(*input.images[i], options.blur_sigmas[level])});
+          members.push_back({i, candidates_of(i), from_leader[i], Blurred(*input.images[i], options.blur_sigmas[level])});
         }
         const Rigid3d* prior = input.prior_cam_from_world.empty() ? nullptr : &input.prior_cam_from_world[group[0]];
-        outcomes[s] = AlignShot(members, input, result.cam_from_world[group[0]], prior, options.blur_sigmas[level], options);
+        outcomes[s] = AlignShot(members, input, grid, colours, result.cam_from_world[group[0]], prior,
+                                options.blur_sigmas[level], options);
         progress.Tick();
       }
       for (size_t s = 0; s < groups.size(); ++s) {
