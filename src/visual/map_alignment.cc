@@ -228,9 +228,9 @@ std::vector<uint32_t> VisibleTargets(const std::vector<uint32_t>& voxels, const 
 // Cost of `visible` at a pose; with `h`/`g`, also the Gauss-Newton system of the left perturbation
 // (phi, rho) of cam_from_world; with `squared_norms`, each in-image residual's |r|^2. A target
 // that leaves the image costs as a residual of 2 * huber.
-double Linearise(const std::vector<Target>& visible, const FloatImage& image,
-                 const Camera& camera, double exposure, const Rigid3d& cam_from_world, const MapAlignmentOptions& options,
-                 Matrix6d* h, Vector6d* g, std::vector<double>* squared_norms = nullptr) {
+double Linearise(const std::vector<Target>& visible, const FloatImage& image, const Camera& camera, double exposure,
+                 const Rigid3d& cam_from_world, const MapAlignmentOptions& options, Matrix6d* h, Vector6d* g,
+                 std::vector<double>* squared_norms = nullptr) {
   const double k = options.huber;
   const double outside = HuberCost(2 * k, k);
   if (h != nullptr) h->setZero(), g->setZero();
@@ -280,7 +280,7 @@ struct ShotMember {
   // not the voxels themselves, since a camera's view cone holds about a million of them.
   std::vector<uint32_t> candidates;
   Rigid3d from_leader;  // its cam_from_world = from_leader * the leader's
-  FloatImage blurred;           // its image at the level's blur
+  FloatImage blurred;   // its image at the level's blur
 };
 
 struct ShotOutcome {
@@ -352,8 +352,8 @@ ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignment
     // against it: it holds the directions the map does not observe (along a straight street).
     if (prior != nullptr) {
       std::vector<double> squared;
-      Linearise(a.visible, *a.image, *a.camera, a.exposure, member.from_leader * out.pose, options, nullptr,
-                nullptr, &squared);
+      Linearise(a.visible, *a.image, *a.camera, a.exposure, member.from_leader * out.pose, options, nullptr, nullptr,
+                &squared);
       if (squared.empty()) continue;
       std::nth_element(squared.begin(), squared.begin() + squared.size() / 2, squared.end());
       const double variance = std::max(squared[squared.size() / 2] / 2.37, 1.0);
@@ -374,8 +374,8 @@ ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignment
     for (const Active& a : active) {
       Matrix6d hk;
       Vector6d gk;
-      const double ck = Linearise(a.visible, *a.image, *a.camera, a.exposure,
-                                  a.member->from_leader * pose, options, h != nullptr ? &hk : nullptr, &gk);
+      const double ck = Linearise(a.visible, *a.image, *a.camera, a.exposure, a.member->from_leader * pose, options,
+                                  h != nullptr ? &hk : nullptr, &gk);
       c += a.weight * ck;
       if (per_member != nullptr) (*per_member)[a.index] = ck / a.visible.size();
       if (h == nullptr) continue;
