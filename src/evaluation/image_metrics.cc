@@ -25,15 +25,15 @@ std::vector<float> GaussianKernel() {
 // (SSIM reads no others), and input rows without `rows` within the kernel radius are zero by the
 // mask and skipped. Each pass adds one pair of kernel taps (-d and +d) at a time over a whole
 // row, so the inner loops are contiguous and vectorise, and every pixel sums in the same order
-// (the centre, then outwards). Single precision: four lanes per instruction instead of two, and the values it sums are
-// centred 8-bit levels (SSIM's moments are differences of these sums, see MaskedSsim).
+// (the centre, then outwards). Single precision: four lanes per instruction instead of two, and
+// the values it sums are centred 8-bit levels (SSIM's moments are differences of these sums, see
+// MaskedSsim).
 void Blur(const float* in, float* out, float* tmp, int w, int h, const std::vector<float>& kernel,
           const std::vector<char>& rows, const std::vector<char>& near_rows) {
   // Rows outside near_rows (tmp) and rows (out) are neither written nor ever read.
   for (int y = 0; y < h; ++y) {
     if (!near_rows[y]) continue;
     float* dst = tmp + size_t(y) * w;
-    std::fill(dst, dst + w, 0.0f);
     const float* src = in + size_t(y) * w;
     // The kernel is symmetric: the taps at -d and +d share one product where both lie inside
     // the row (the interior), and the border pixels take theirs one at a time.
