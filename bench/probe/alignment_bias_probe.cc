@@ -10,14 +10,15 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "dataset/dataset_loader.h"
 #include "evaluation/evaluator.h"
 #include "pipeline/alignment_stage.h"
 #include "pipeline/lidar_stage.h"
+#include "probe_dataset.h"
 
 namespace lvba {
 namespace {
@@ -27,13 +28,9 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "usage: alignment_bias_probe DATASET [key=value ...]\n");
     return 2;
   }
-  DatasetLoadOptions load;
-  load.select_keyframes = false;
-  const Dataset d = LoadDataset(argv[1], load);
-  if (!d.ground_truth) {
-    std::fprintf(stderr, "%s has no ground truth\n", argv[1]);
-    return 2;
-  }
+  const std::optional<Dataset> loaded = LoadProbeDataset(argv[1]);
+  if (!loaded) return 2;
+  const Dataset& d = *loaded;
   MapAlignmentOptions options;
   options.hold_mean_rotation = options.hold_mean_translation = false;
   bool from_truth = false;

@@ -19,15 +19,16 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "dataset/dataset_loader.h"
 #include "geometry/timed_pose.h"
 #include "pipeline/lidar_stage.h"
 #include "pipeline/visual_stage.h"
 #include "visual/photometric_cost.h"
 #include "visual/scene_points.h"
+#include "probe_dataset.h"
 
 namespace lvba {
 namespace {
@@ -240,13 +241,9 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "usage: common_mode_probe DATASET [LEVEL] [SUPPORT_RADIUS]  (a simulated dataset: needs gt/)\n");
     return 2;
   }
-  DatasetLoadOptions load;
-  load.select_keyframes = false;
-  const Dataset d = LoadDataset(argv[1], load);
-  if (!d.ground_truth) {
-    std::fprintf(stderr, "%s: no ground truth (gt/)\n", argv[1]);
-    return 2;
-  }
+  const std::optional<Dataset> loaded = LoadProbeDataset(argv[1]);
+  if (!loaded) return 2;
+  const Dataset& d = *loaded;
   Probe p;
   p.level = argc > 2 ? std::atoi(argv[2]) : 0;
   if (argc > 3) p.options.support_radius = std::atof(argv[3]);

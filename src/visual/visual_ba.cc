@@ -489,9 +489,10 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
                                                  options.extrinsic_min_chi2, options.extrinsic_shrink);
     result.correction_evidence = e;
     if (e.kept < 1) {
-      const Rigid3d change = e.Applied() * result.prior_correction.Inverse();
+      const Rigid3d applied = e.Applied();
+      const Rigid3d change = applied * result.prior_correction.Inverse();
       for (Rigid3d& pose : result.cam_from_world) pose = change * pose;
-      result.prior_correction = e.Applied();
+      result.prior_correction = applied;
       followers_moved = true;
     }
   }
