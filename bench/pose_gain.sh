@@ -2,7 +2,9 @@
 # The visual BA's pose gain with the other factors held: the full run (A) against the LiDAR BA
 # alone (B, --skip-visual-ba), both scored by `lvba eval` with A's exposures and A's LiDAR poses,
 # so the difference is the visual BA's camera poses and nothing else. Also the along-track offset
-# of A's cameras from B's (the camera's z axis; median of |offset| and frame 0's offset).
+# of A's cameras from B's (the camera's z axis; median of |offset| and frame 0's offset). Both
+# also scored with held-out colouring (`lvba eval --held-out`: each half of the shots rendered
+# from the other half's colours), which does not reward a pose for fitting its own image.
 # Usage: bench/pose_gain.sh OUT [FRAMES=0:51] [extra `lvba run` arguments for A, e.g. --config C]
 set -euo pipefail
 . "$(dirname "$0")/kitti_drive_args.sh"
@@ -11,10 +13,16 @@ common=(--no-keyframes --frames "$frames" --dataset "$drive")
 "$lvba" run --quiet "${common[@]}" "$@" --overwrite --out "$out/A" > /dev/null
 "$lvba" eval "${common[@]}" --model "$out/B/sparse/0" --exposures "$out/A/exposures.txt" \
   --lidar-poses "$out/A/poses/lidar_poses.txt" --overwrite --out "$out/B_scored" > "$out/B_scored.log" 2>&1
+for run in A B; do
+  "$lvba" eval "${common[@]}" --model "$out/$run/sparse/0" --exposures "$out/A/exposures.txt" --held-out \
+    --lidar-poses "$out/A/poses/lidar_poses.txt" --overwrite --out "$out/${run}_held_out" > "$out/${run}_held_out.log" 2>&1
+done
 a=$(jq '.metrics.final' "$out/A/report.json")
 b=$(jq '.summary' "$out/B_scored/report.json")
 jq -rn --argjson a "$a" --argjson b "$b" \
   '"visual-BA cameras \($a.psnr * 1000 | round / 1000) dB / \($a.ssim * 10000 | round / 10000), LiDAR-BA cameras with the same exposures \($b.psnr * 1000 | round / 1000) dB / \($b.ssim * 10000 | round / 10000): pose part \(($a.psnr - $b.psnr) * 1000 | round / 1000) dB"'
+jq -rn --argjson a "$(jq .summary "$out/A_held_out/report.json")" --argjson b "$(jq .summary "$out/B_held_out/report.json")" \
+  '"held out: visual-BA cameras \($a.psnr * 1000 | round / 1000) dB, LiDAR-BA cameras \($b.psnr * 1000 | round / 1000) dB: pose part \(($a.psnr - $b.psnr) * 1000 | round / 1000) dB"'
 # Along-track offsets: TUM rows "t x y z qx qy qz qw"; the camera's z axis in the world is the
 # third column of R(q).
 offsets=$(paste -d' ' <(grep -v '^#' "$out/A/poses/camera_poses.txt") <(grep -v '^#' "$out/B/poses/camera_poses.txt") |

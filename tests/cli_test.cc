@@ -94,6 +94,16 @@ TEST(Cli, EvalWritesReportAndDump) {
                                            " --exposures " + dir / "exposures.txt");
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.output.find("no exposure for image 000001.png"), std::string::npos) << missing.output;
+  const auto held = testing::RunCommand(kLvba + " eval --dataset " + dir / "sim" + " --no-keyframes --held-out --out " +
+                                        dir / "held");
+  ASSERT_EQ(held.exit_code, 0) << held.output;
+  std::ifstream report(dir / "held/report.json");
+  const std::string text((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"colouring\": \"held_out\""), std::string::npos) << text;
+  const auto one_shot = testing::RunCommand(kLvba + " eval --dataset " + dir / "sim" +
+                                            " --frames 0:1 --no-keyframes --held-out --out " + dir / "held1");
+  EXPECT_EQ(one_shot.exit_code, 1);
+  EXPECT_NE(one_shot.output.find("at least two evaluated shots"), std::string::npos) << one_shot.output;
 }
 
 TEST(Cli, LidarBAWritesPosesPlanePointsAndReport) {

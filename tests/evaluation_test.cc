@@ -144,6 +144,51 @@ TEST_F(Evaluation, RightExposuresCorrectBrightnessWrongOnesCost) {
   EXPECT_LT(Run(scaled).exposure_errors->max, 1e-12);
 }
 
+// One camera off. Held out, its own image is rendered only from the other half's colours, and the
+// images of its own half do not see its colours at all; in the paper's protocol every image is
+// rendered from a map it coloured in part.
+TEST_F(Evaluation, HeldOutColouringScoresAnImageByTheOtherHalfOfTheShots) {
+  const size_t off = 4;
+  EvaluationInput input = Truth();
+  input.world_from_cam[off] =
+      input.world_from_cam[off] *
+      Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * M_PI / 180, Eigen::Vector3d(1, 2, 0).normalized())),
+              Eigen::Vector3d(0.02, -0.01, 0.03));
+  EvaluationOptions held;
+  held.held_out = true;
+  const EvaluationResult all_truth = Run(Truth()), all_off = Run(input);
+  const EvaluationResult held_truth = Evaluate(Truth(), held), held_off = Evaluate(input, held);
+  EXPECT_TRUE(held_truth.held_out);
+  EXPECT_EQ(held_truth.map, nullptr);
+  ASSERT_EQ(held_off.images.size(), 10u);
+  // Measured: the off image loses 4.30 dB in the paper's protocol, 4.36 held out (on ten
+  // frames that all see each other its own share of the colours is small); its neighbour 1.09.
+  const double all_drop = all_truth.images[off].psnr - all_off.images[off].psnr;
+  const double held_drop = held_truth.images[off].psnr - held_off.images[off].psnr;
+  EXPECT_GT(all_drop, 2.0);
+  EXPECT_GT(held_drop, 2.0);
+  // Its neighbours, of the other half, are rendered from a map it coloured: they lose.
+  EXPECT_GT(held_truth.images[off + 1].psnr, held_off.images[off + 1].psnr + 0.3);
+  // The images of its own half do not see its colours (in the paper's protocol they do).
+  for (size_t k : {off - 2, off + 2}) {
+    EXPECT_EQ(held_truth.images[k].psnr, held_off.images[k].psnr) << k;
+    EXPECT_NE(all_truth.images[k].psnr, all_off.images[k].psnr) << k;
+  }
+  // Colours from a neighbouring shot instead of the image's own: the true poses score a little
+  // lower (measured 32.03 against 32.47 dB: resampling from another viewpoint and occlusion).
+  EXPECT_LT(held_truth.psnr, all_truth.psnr);
+  EXPECT_GT(held_truth.psnr, all_truth.psnr - 1.5);
+  TempDir dir;
+  WriteEvaluationReport(dir / "report.json", held_truth);
+  std::ifstream f(dir / "report.json");
+  EXPECT_EQ(nlohmann::json::parse(f)["protocol"]["colouring"], "held_out");
+  // One shot has no other half to colour it.
+  EvaluationInput one = Truth();
+  std::fill(one.evaluated.begin(), one.evaluated.end(), false);
+  one.evaluated[3] = true;
+  EXPECT_THROW(Evaluate(one, held), OptionError);
+}
+
 TEST_F(Evaluation, AlignedErrorsRemoveACommonOffset) {
   EvaluationInput input = Truth();
   const Rigid3d offset(Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(0.1, 0, 0));
@@ -170,6 +215,7 @@ TEST_F(Evaluation, DeterministicAndReportHasStableKeys) {
   EXPECT_EQ(j["images"].size(), 10u);
   EXPECT_TRUE(j.contains("pose_errors"));
   EXPECT_EQ(j["protocol"]["render"], "points");
+  EXPECT_EQ(j["protocol"]["colouring"], "all");
   EXPECT_DOUBLE_EQ(j["protocol"]["voxel_size_m"].get<double>(), 0.05);
   EXPECT_TRUE(j["protocol"]["max_range_m"].is_null());  // no limit
   EXPECT_FALSE(j["protocol"].contains("max_splat_px"));

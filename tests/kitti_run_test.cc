@@ -70,6 +70,10 @@ TEST(KittiRun, EndToEndImprovesOnTheOxtsPoses) {
 // and 0.001 deg at worst (both runs hold D); on all 51 frames, where the clean run keeps 11 % of
 // D and the bad start none, 0.68 cm / 0.038 deg (`bash bench/bad_start.sh OUT`, too long for the
 // suite; docs/method.md, results).
+// Twice from the bad start: with the map alignment started from the patch BA's cameras (so that
+// the patch BA and the alignment must get there themselves), and with the default start, where
+// the alignment may take the LiDAR's priors instead (where they agree better with the map; on
+// these 8 frames the patch BA's cameras win).
 TEST(KittiRun, FromABadStartTheCamerasEndWhereTheCleanRunsDo) {
   ASSERT_TRUE(fs::is_directory(testing::KittiRawDrive())) << "set LVBA_DATA_DIR";
   testing::TempDir dir;
@@ -77,23 +81,30 @@ TEST(KittiRun, FromABadStartTheCamerasEndWhereTheCleanRunsDo) {
                           " --frames 0:8 --no-keyframes --quiet";
   const auto clean = testing::RunCommand(run + " --no-eval --out " + dir / "clean");
   ASSERT_EQ(clean.exit_code, 0) << clean.output;
-  const auto bad = testing::RunCommand(run + " --perturb-cameras 0.1,1 --out " + dir / "bad");
-  ASSERT_EQ(bad.exit_code, 0) << bad.output;
-  std::ifstream f(dir / "bad/report.json");
-  const nlohmann::json report = nlohmann::json::parse(f);
-  EXPECT_TRUE(report["guards"]["visual_frames_kept_at_input"].empty()) << report["guards"].dump();
-  EXPECT_TRUE(report["map_alignment"]["images_kept_at_input"].empty()) << report["map_alignment"].dump();
   const std::vector<TimedPose> a = ReadTumFile(dir / "clean/poses/camera_poses.txt");
-  const std::vector<TimedPose> b = ReadTumFile(dir / "bad/poses/camera_poses.txt");
   ASSERT_EQ(a.size(), 8u);
-  ASSERT_EQ(b.size(), a.size());
-  for (size_t i = 0; i < a.size(); ++i) {
-    EXPECT_LT(TranslationDifference(a[i].world_from_sensor, b[i].world_from_sensor), 0.02) << i;
-    EXPECT_LT(RotationDifferenceDeg(a[i].world_from_sensor.rotation, b[i].world_from_sensor.rotation), 0.05) << i;
+  std::ofstream(dir / "patch_ba_start.yaml") << "alignment:\n  prior_start: false\n";
+  for (const bool prior_start : {false, true}) {
+    const std::string name = prior_start ? "bad" : "bad_patch_ba_start";
+    const auto bad = testing::RunCommand(run + " --perturb-cameras 0.1,1 --out " + dir / name +
+                                         (prior_start ? "" : " --config " + dir / "patch_ba_start.yaml"));
+    ASSERT_EQ(bad.exit_code, 0) << bad.output;
+    std::ifstream f(dir / (name + "/report.json"));
+    const nlohmann::json report = nlohmann::json::parse(f);
+    EXPECT_TRUE(report["guards"]["visual_frames_kept_at_input"].empty()) << report["guards"].dump();
+    EXPECT_TRUE(report["map_alignment"]["images_kept_at_input"].empty()) << report["map_alignment"].dump();
+    if (!prior_start) EXPECT_EQ(report["map_alignment"]["start"]["from"], "visual BA");
+    const std::vector<TimedPose> b = ReadTumFile(dir / (name + "/poses/camera_poses.txt"));
+    ASSERT_EQ(b.size(), a.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_LT(TranslationDifference(a[i].world_from_sensor, b[i].world_from_sensor), 0.02) << name << " " << i;
+      EXPECT_LT(RotationDifferenceDeg(a[i].world_from_sensor.rotation, b[i].world_from_sensor.rotation), 0.05)
+          << name << " " << i;
+    }
+    // The start was that far off: it scored far below where the run ended.
+    EXPECT_LT(report["metrics"]["initial"]["psnr"].get<double>(), report["metrics"]["final"]["psnr"].get<double>() - 3)
+        << report["metrics"].dump();
   }
-  // The start was that far off: it scored far below where the run ended.
-  EXPECT_LT(report["metrics"]["initial"]["psnr"].get<double>(), report["metrics"]["final"]["psnr"].get<double>() - 3)
-      << report["metrics"].dump();
 }
 
 }  // namespace

@@ -33,6 +33,7 @@ TEST(MapAlignment, BringsPerturbedCamerasToTheTruth) {
   MapAlignmentOptions options;
   options.prior_translation_m = 0.1;
   options.prior_rotation_deg = 2.5;
+  options.prior_start = false;  // the priors are the truth here: the stage must get there itself
   std::vector<Rigid3d> aligned = start;
   const MapAlignmentResult r =
       RunMapAlignment(d, street.lidar.world_from_lidar, Rigid3d(), exposures, 0.0, false, options, &aligned);
@@ -63,6 +64,37 @@ TEST(MapAlignment, BringsPerturbedCamerasToTheTruth) {
   // Measured: 28.39 -> 31.28 dB, the true poses' 31.29.
   EXPECT_GT(psnr(aligned), psnr(start) + 1.0);
   EXPECT_GT(psnr(aligned), psnr(d.ground_truth->world_from_cam) - 0.05) << psnr(aligned);
+}
+
+// The stage starts from the priors only where the map they colour agrees with them better than
+// the given poses' map with those: given poses 3 cm / 0.3 deg off and priors at the truth, it
+// takes the priors; given poses at the truth and priors turned by a common 0.5 deg (a wrong
+// extrinsic, through the correction), it keeps the given poses.
+TEST(MapAlignment, StartsFromThePriorsOnlyWhereTheMapAgreesWithThemBetter) {
+  const testing::VisualStreet street(4, 0.03, 0.3);
+  const Dataset& d = street.dataset;
+  std::vector<double> exposures;
+  std::vector<Rigid3d> perturbed;
+  for (const CameraFrame& f : d.camera_frames) {
+    exposures.push_back(d.ground_truth->exposures.at(f.name));
+    perturbed.push_back(f.world_from_cam);
+  }
+  MapAlignmentOptions options;
+  options.rounds_per_level = 1;
+  std::vector<Rigid3d> poses = perturbed;
+  const MapAlignmentResult bad_given =
+      RunMapAlignment(d, street.lidar.world_from_lidar, Rigid3d(), exposures, 0.0, false, options, &poses);
+  EXPECT_TRUE(bad_given.started_at_prior);
+  EXPECT_LT(bad_given.start_cost_prior, bad_given.start_cost_given);
+
+  const Rigid3d turn(Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * M_PI / 180, Eigen::Vector3d(1, 1, 0).normalized())),
+                     Eigen::Vector3d::Zero());
+  poses = d.ground_truth->world_from_cam;
+  const MapAlignmentResult bad_priors =
+      RunMapAlignment(d, street.lidar.world_from_lidar, turn, exposures, 0.0, false, options, &poses);
+  EXPECT_FALSE(bad_priors.started_at_prior);
+  EXPECT_LT(bad_priors.start_cost_given, bad_priors.start_cost_prior);
+  // Measured: given 47.03 against priors 27.44; then given 27.42 against priors 32.40.
 }
 
 TEST(MapAlignment, OptionsCheck) {

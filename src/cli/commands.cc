@@ -204,6 +204,9 @@ void AddEval(CLI::App* app) {
   cmd->add_option("--min-range", opt->eval.map.min_range, "LiDAR points nearer the scanner are not coloured (m)")
       ->capture_default_str();
   cmd->add_option("--max-range", opt->eval.map.max_range, "nor farther ones (m; 0: no limit)")->capture_default_str();
+  cmd->add_flag("--held-out", opt->eval.held_out,
+                "colour the map from every other shot and render it into the rest, and the other way round "
+                "(scores how poses agree with their neighbours, not how each fits its own image)");
   cmd->callback([opt] {
     const Dataset dataset = LoadFromArgs(&opt->data);
     AtomicDirectory out(opt->out, {"eval", opt->overwrite,

@@ -2,9 +2,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "dataset/frame_cache.h"
 #include "evaluation/eval_dump.h"
@@ -56,6 +58,7 @@ void MeanOf(const std::vector<ImageEvaluation>& images, int camera, double* psnr
 
 nlohmann::json ProtocolObject(const EvaluationResult& r) {
   nlohmann::json j = {{"render", RenderModeName(r.render_options.mode)},
+                      {"colouring", r.held_out ? "held_out" : "all"},
                       {"voxel_size_m", r.map_options.voxel_size},
                       {"min_depth_m", r.map_options.min_depth},
                       {"min_range_m", r.map_options.min_range},
@@ -168,18 +171,43 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
   EvaluationResult result;
   result.map_options = options.map;
   result.render_options = options.render;
-  auto start = std::chrono::steady_clock::now();
-  result.map = std::make_shared<const RadianceMap>(
-      BuildRadianceMap(d, input.world_from_lidar, input.world_from_cam, input.exposures, input.evaluated, options.map));
-  const RadianceMap& map = *result.map;
-  result.map_points = map.Size();
-  result.colourise_seconds = Seconds(start);
-
-  start = std::chrono::steady_clock::now();
+  result.held_out = options.held_out;
   std::vector<size_t> frames;
   for (size_t i = 0; i < d.camera_frames.size(); ++i) {
     if (input.evaluated[i]) frames.push_back(i);
   }
+  // Which map renders each evaluated image: the one map, or with held-out colouring the map of
+  // the other half of the shots (halves by the rank of the shot among the evaluated ones, so a
+  // rig's images of one shot fall in the same half).
+  std::vector<int> half_of(d.camera_frames.size(), 0);
+  auto start = std::chrono::steady_clock::now();
+  std::vector<std::shared_ptr<const RadianceMap>> maps;
+  if (options.held_out) {
+    std::map<uint32_t, size_t> shot_rank;
+    for (size_t i : frames) shot_rank.emplace(d.camera_frames[i].shot, 0);
+    if (shot_rank.size() < 2) throw OptionError("held-out colouring needs at least two evaluated shots");
+    size_t rank = 0;
+    for (auto& [shot, r] : shot_rank) r = rank++;
+    std::vector<std::vector<bool>> colours_half(2, std::vector<bool>(d.camera_frames.size(), false));
+    for (size_t i : frames) {
+      half_of[i] = static_cast<int>(shot_rank.at(d.camera_frames[i].shot) % 2);
+      colours_half[half_of[i]][i] = true;
+    }
+    // maps[h] renders half h, so it is coloured by the other half.
+    for (int h : {0, 1}) {
+      maps.push_back(std::make_shared<const RadianceMap>(BuildRadianceMap(
+          d, input.world_from_lidar, input.world_from_cam, input.exposures, colours_half[1 - h], options.map)));
+    }
+    result.map_points = std::max(maps[0]->Size(), maps[1]->Size());
+  } else {
+    result.map = std::make_shared<const RadianceMap>(
+        BuildRadianceMap(d, input.world_from_lidar, input.world_from_cam, input.exposures, input.evaluated, options.map));
+    maps.push_back(result.map);
+    result.map_points = result.map->Size();
+  }
+  result.colourise_seconds = Seconds(start);
+
+  start = std::chrono::steady_clock::now();
   result.images.resize(frames.size());
   if (!options.dump_dir.empty()) std::filesystem::create_directories(options.dump_dir);
   Progress progress("eval: render and compare", frames.size());
@@ -189,7 +217,7 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
     const std::shared_ptr<const ImageRgb8> raw_image = ReadCameraImage(d, i);
     const ImageRgb8& raw = *raw_image;
     const RenderedImage rendered =
-        RenderRadianceMap(map, input.cameras.at(d.camera_frames[i].camera), input.world_from_cam[i].Inverse(),
+        RenderRadianceMap(*maps[half_of[i]], input.cameras.at(d.camera_frames[i].camera), input.world_from_cam[i].Inverse(),
                           input.exposures[i], options.render);
     ImageEvaluation& e = result.images[k];
     e.name = d.camera_frames[i].name;
@@ -230,7 +258,7 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
   }
   if (!options.dump_dir.empty() && options.dump_map) {
     WritePsnrPlotSvg(options.dump_dir + "/psnr_per_frame.svg", result.images);
-    WriteRadianceMapPly(options.dump_dir + "/map_rgb.ply", map);
+    if (result.map) WriteRadianceMapPly(options.dump_dir + "/map_rgb.ply", *result.map);
   }
   return result;
 }

@@ -46,6 +46,13 @@ struct EvaluationOptions {
   std::string dump_dir;
   size_t dump_stride = 1;  // comparison PNGs of every k-th evaluated image only
   bool dump_map = true;    // also map_rgb.ply (and the PSNR plot) into dump_dir
+  // Held-out colouring: the evaluated shots split by rank into even and odd ones, each half
+  // rendered from a map coloured by the other half only. The paper's protocol colours the map
+  // from the very images it is compared with, so poses that fit each image's own noise score
+  // higher (measured: the map alignment started at the simulator's true poses drifts off them
+  // and scores above them, docs/method.md); with held-out colouring an image's score depends on
+  // how well its pose agrees with its neighbours', not with itself. No map_rgb.ply is dumped.
+  bool held_out = false;
   std::string Check() const;
 };
 
@@ -73,15 +80,16 @@ struct EvaluationResult {
   // The protocol the figures were measured with (report.json's "protocol").
   RadianceMapOptions map_options;
   RenderOptions render_options;
+  bool held_out = false;                    // EvaluationOptions::held_out
   // The colourised map that was rendered: a run writes it as map_rgb.ply instead of colourising
-  // the same poses again.
+  // the same poses again. Null with held-out colouring (two maps, neither of every image).
   std::shared_ptr<const RadianceMap> map;
 };
 
 EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions& options);
 
 // report.json: {"summary": {psnr, ssim, coverage, n_images, cameras: [{name, psnr, ssim, coverage,
-// n_images}] for a rig of several cameras}, "protocol": {render, voxel_size_m,
+// n_images}] for a rig of several cameras}, "protocol": {render, colouring ("all" or "held_out"), voxel_size_m,
 // min_depth_m, min_range_m, max_range_m (null: no limit), max_splat_px (splat only)}, "images": [...], "map": {...},
 // "pose_errors": {...}, "exposure_errors": {...}, "timings": {...}}. Non-finite numbers are null.
 void WriteEvaluationReport(const std::string& path, const EvaluationResult& result);

@@ -120,6 +120,9 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
                           {"mean_cost_before", a.cost_before},
                           {"mean_cost_after", a.cost_after},
                           {"images_kept_at_input", a.kept_at_input},
+                          {"start", {{"from", a.started_at_prior ? "priors" : "visual BA"},
+                                     {"mean_cost_visual_ba", a.start_cost_given},
+                                     {"mean_cost_priors", a.start_cost_prior}}},
                           {"moved_m", stats(a.moved_m)},
                           {"turned_deg", stats(a.turned_deg)}};
   } else {

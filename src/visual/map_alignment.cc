@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <unordered_map>
 
 #include <Eigen/Dense>
@@ -513,51 +514,90 @@ MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std:
   const int levels = static_cast<int>(options.blur_sigmas.size());
   std::vector<double> cost_before(n, 0), cost_after(n, 0);
   Progress progress("alignment: shots aligned to the coloured map", groups.size() * levels * options.rounds_per_level);
+  // Aligns every shot, from `poses`, to the map they coloured at the level's blur.
+  auto align_all = [&](int level, const std::vector<Rigid3d>& poses, const MapColours& colours,
+                       const MapAlignmentOptions& round_options, bool tick) {
+    // The voxels in front of camera i that other images colour.
+    auto candidates_of = [&](size_t i) {
+      std::vector<uint32_t> candidates;
+      const Eigen::Matrix3d rotation = poses[i].rotation.toRotationMatrix();
+      const Camera& camera = *input.cameras[i];
+      const double margin = 0.1 * std::max(camera.width, camera.height);
+      const FieldOfView fov(camera, 2 * margin);
+      const Eigen::Matrix3f rotation_f = rotation.cast<float>();
+      const Eigen::Vector3f translation_f = poses[i].translation.cast<float>();
+      const std::vector<MapColours::Share>& own = colours.own[i];
+      size_t next_own = 0;  // the first own share with voxel >= v
+      for (size_t v = 0; v < grid.centre.size(); ++v) {
+        if (v % VoxelGrid::kChunk == 0 &&
+            !fov.MayContain(grid.chunks[v / VoxelGrid::kChunk], rotation_f, translation_f, options.min_depth)) {
+          v += VoxelGrid::kChunk - 1;
+          continue;
+        }
+        if (colours.count[v] == 0) continue;
+        if (!fov.Contains(rotation_f * grid.centre_f[v] + translation_f, options.min_depth)) continue;
+        const Eigen::Vector3d pc = rotation * grid.centre[v] + poses[i].translation;
+        const Eigen::Vector2d px = camera.ImgFromCam(pc);
+        if (px.x() < -margin || px.y() < -margin || px.x() > camera.width + margin || px.y() > camera.height + margin) continue;
+        uint32_t count = colours.count[v];
+        while (next_own < own.size() && own[next_own].voxel < v) ++next_own;
+        if (next_own < own.size() && own[next_own].voxel == v) count -= own[next_own].count;
+        if (count > 0) candidates.push_back(static_cast<uint32_t>(v));
+      }
+      return candidates;
+    };
+    std::vector<ShotOutcome> outcomes(groups.size());
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long s = 0; s < static_cast<long>(groups.size()); ++s) {
+      const std::vector<size_t>& group = groups[s];
+      std::vector<ShotMember> members;
+      for (size_t i : group) {
+        members.push_back({i, candidates_of(i), from_leader[i], Blurred(*input.images[i], options.blur_sigmas[level])});
+      }
+      const Rigid3d* prior = input.prior_cam_from_world.empty() ? nullptr : &input.prior_cam_from_world[group[0]];
+      outcomes[s] = AlignShot(members, input, grid, colours, poses[group[0]], prior,
+                              options.blur_sigmas[level], round_options);
+      if (tick) progress.Tick();
+    }
+    return outcomes;
+  };
+  std::optional<MapColours> ready_colours;
+  if (options.prior_start && !input.prior_cam_from_world.empty()) {
+    // Whichever of the given poses and the priors the map's colours agree with better is where
+    // the stage starts: the mean cost per seen voxel of each set against the map it colours.
+    MapAlignmentOptions measure = options;
+    measure.max_iterations = 0;
+    std::vector<Rigid3d> priors = input.prior_cam_from_world;
+    follow(&priors);
+    double mean[2] = {0, 0};
+    for (int k : {0, 1}) {
+      const std::vector<Rigid3d>& poses = k == 0 ? result.cam_from_world : priors;
+      MapColours colours = ColourMap(input, grid, options.blur_sigmas[0], poses, options);
+      const std::vector<ShotOutcome> outcomes = align_all(0, poses, colours, measure, false);
+      size_t counted = 0;
+      for (size_t s = 0; s < groups.size(); ++s) {
+        for (size_t j = 0; j < groups[s].size(); ++j) {
+          if (outcomes[s].visible[j] < size_t(options.min_voxels)) continue;
+          mean[k] += outcomes[s].cost_before[j];
+          ++counted;
+        }
+      }
+      if (counted > 0) mean[k] /= counted;
+      // The priors' map is the first round's when they win (one map held at a time: each is
+      // tens of MB; the given poses' is coloured again when they win).
+      if (k == 1 && mean[1] < mean[0]) ready_colours = std::move(colours);
+    }
+    result.start_cost_given = mean[0], result.start_cost_prior = mean[1];
+    if (mean[1] < mean[0]) {
+      result.cam_from_world = priors;
+      result.started_at_prior = true;
+    }
+  }
   for (int level = 0; level < levels; ++level) {
     for (int round = 0; round < options.rounds_per_level; ++round) {
-      const MapColours colours = ColourMap(input, grid, options.blur_sigmas[level], result.cam_from_world, options);
-      // The voxels in front of camera i that other images colour.
-      auto candidates_of = [&](size_t i) {
-        std::vector<uint32_t> candidates;
-        const Eigen::Matrix3d rotation = result.cam_from_world[i].rotation.toRotationMatrix();
-        const Camera& camera = *input.cameras[i];
-        const double margin = 0.1 * std::max(camera.width, camera.height);
-        const FieldOfView fov(camera, 2 * margin);
-        const Eigen::Matrix3f rotation_f = rotation.cast<float>();
-        const Eigen::Vector3f translation_f = result.cam_from_world[i].translation.cast<float>();
-        const std::vector<MapColours::Share>& own = colours.own[i];
-        size_t next_own = 0;  // the first own share with voxel >= v
-        for (size_t v = 0; v < grid.centre.size(); ++v) {
-          if (v % VoxelGrid::kChunk == 0 &&
-              !fov.MayContain(grid.chunks[v / VoxelGrid::kChunk], rotation_f, translation_f, options.min_depth)) {
-            v += VoxelGrid::kChunk - 1;
-            continue;
-          }
-          if (colours.count[v] == 0) continue;
-          if (!fov.Contains(rotation_f * grid.centre_f[v] + translation_f, options.min_depth)) continue;
-          const Eigen::Vector3d pc = rotation * grid.centre[v] + result.cam_from_world[i].translation;
-          const Eigen::Vector2d px = camera.ImgFromCam(pc);
-          if (px.x() < -margin || px.y() < -margin || px.x() > camera.width + margin || px.y() > camera.height + margin) continue;
-          uint32_t count = colours.count[v];
-          while (next_own < own.size() && own[next_own].voxel < v) ++next_own;
-          if (next_own < own.size() && own[next_own].voxel == v) count -= own[next_own].count;
-          if (count > 0) candidates.push_back(static_cast<uint32_t>(v));
-        }
-        return candidates;
-      };
-      std::vector<ShotOutcome> outcomes(groups.size());
-#pragma omp parallel for schedule(dynamic, 1)
-      for (long s = 0; s < static_cast<long>(groups.size()); ++s) {
-        const std::vector<size_t>& group = groups[s];
-        std::vector<ShotMember> members;
-        for (size_t i : group) {
-          members.push_back({i, candidates_of(i), from_leader[i], Blurred(*input.images[i], options.blur_sigmas[level])});
-        }
-        const Rigid3d* prior = input.prior_cam_from_world.empty() ? nullptr : &input.prior_cam_from_world[group[0]];
-        outcomes[s] = AlignShot(members, input, grid, colours, result.cam_from_world[group[0]], prior,
-                                options.blur_sigmas[level], options);
-        progress.Tick();
-      }
+      if (!ready_colours) ready_colours = ColourMap(input, grid, options.blur_sigmas[level], result.cam_from_world, options);
+      const std::vector<ShotOutcome> outcomes = align_all(level, result.cam_from_world, *ready_colours, options, true);
+      ready_colours.reset();
       for (size_t s = 0; s < groups.size(); ++s) {
         result.cam_from_world[groups[s][0]] = outcomes[s].pose;
         result.iterations += outcomes[s].iterations;

@@ -45,6 +45,10 @@ struct MapAlignmentOptions {
   // The mean of the cameras' deviations from their priors (camera axes) is held at zero after
   // every round: a motion of all cameras together is what colour consistency sees least
   // (HoldMeanDeviation); the common part is the LiDAR's and the extrinsic's (the patch BA's D).
+  // The stage starts from the priors instead of the given poses (the patch BA's) when the map
+  // coloured by the priors agrees with them better than the map coloured by the given poses
+  // agrees with those: the mean cost per seen voxel of each set at the first level's blur.
+  bool prior_start = true;
   bool hold_mean_rotation = true;
   bool hold_mean_translation = true;
   int hold_window = 0;  // images the mean is taken over (centred on each image); 0: all
@@ -77,6 +81,9 @@ struct MapAlignmentResult {
   size_t map_voxels = 0;
   std::vector<size_t> voxels_seen;      // per image, in its last iteration
   std::vector<size_t> kept_at_input;    // images left where they were (too few voxels, or guarded)
+  // MapAlignmentOptions::prior_start: the two sets' mean costs, and whether the priors won.
+  double start_cost_given = 0, start_cost_prior = 0;
+  bool started_at_prior = false;
   // Mean Huber cost per seen voxel over all images, at the finest level, before its first round
   // and after its last.
   double cost_before = 0, cost_after = 0;
