@@ -112,6 +112,8 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
       std::sort(v.begin(), v.end());
       return nlohmann::json({{"median", v[v.size() / 2]}, {"max", v.back()}});
     };
+    // Null when the two starts were not compared (alignment.prior_start off).
+    auto compared = [&](double cost) { return a.start_compared ? nlohmann::json(cost) : nlohmann::json(nullptr); };
     double seen = 0;
     for (size_t v : a.voxels_seen) seen += double(v) / std::max<size_t>(a.voxels_seen.size(), 1);
     j["map_alignment"] = {{"map_voxels", a.map_voxels},
@@ -121,8 +123,8 @@ std::string RunReportJson(const RunResult& r, const RunOptions& options, const s
                           {"mean_cost_after", a.cost_after},
                           {"images_kept_at_input", a.kept_at_input},
                           {"start", {{"from", a.started_at_prior ? "priors" : "visual BA"},
-                                     {"mean_cost_visual_ba", a.start_cost_given},
-                                     {"mean_cost_priors", a.start_cost_prior}}},
+                                     {"mean_cost_visual_ba", compared(a.start_cost_given)},
+                                     {"mean_cost_priors", compared(a.start_cost_prior)}}},
                           {"moved_m", stats(a.moved_m)},
                           {"turned_deg", stats(a.turned_deg)}};
   } else {

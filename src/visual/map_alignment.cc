@@ -587,6 +587,7 @@ MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std:
       // tens of MB; the given poses' is coloured again when they win).
       if (k == 1 && mean[1] < mean[0]) ready_colours = std::move(colours);
     }
+    result.start_compared = true;
     result.start_cost_given = mean[0], result.start_cost_prior = mean[1];
     if (mean[1] < mean[0]) {
       result.cam_from_world = priors;

@@ -81,7 +81,9 @@ struct MapAlignmentResult {
   size_t map_voxels = 0;
   std::vector<size_t> voxels_seen;      // per image, in its last iteration
   std::vector<size_t> kept_at_input;    // images left where they were (too few voxels, or guarded)
-  // MapAlignmentOptions::prior_start: the two sets' mean costs, and whether the priors won.
+  // MapAlignmentOptions::prior_start: whether the two sets were compared, their mean costs, and
+  // whether the priors won.
+  bool start_compared = false;
   double start_cost_given = 0, start_cost_prior = 0;
   bool started_at_prior = false;
   // Mean Huber cost per seen voxel over all images, at the finest level, before its first round
