@@ -104,7 +104,7 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
       {"alignment.prior_translation_m", "prior sigma towards the LiDAR's camera pose, camera axes (m)",
        &o->alignment.prior_translation_m},
       {"alignment.prior_rotation_deg", "prior sigma towards the LiDAR's camera rotation (deg)", &o->alignment.prior_rotation_deg},
-      {"alignment.prior_start", "each shot starts from its prior where that costs less than the patch BA's pose",
+      {"alignment.prior_start", "start from the priors when their map agrees with them better than the patch BA's with its",
        &o->alignment.prior_start},
       {"alignment.hold_mean_rotation", "the cameras' mean rotation from their priors is held at zero",
        &o->alignment.hold_mean_rotation},

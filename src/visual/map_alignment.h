@@ -42,13 +42,14 @@ struct MapAlignmentOptions {
   // (every point slides along its own plane), the LiDAR can.
   double prior_translation_m = 0.02;
   double prior_rotation_deg = 0.5;
-  // The mean of the cameras' deviations from their priors (camera axes) is held at zero after
-  // every round: a motion of all cameras together is what colour consistency sees least
-  // (HoldMeanDeviation); the common part is the LiDAR's and the extrinsic's (the patch BA's D).
   // The stage starts from the priors instead of the given poses (the patch BA's) when the map
   // coloured by the priors agrees with them better than the map coloured by the given poses
   // agrees with those: the mean cost per seen voxel of each set at the first level's blur.
+  // One set for all images: each image is aligned to the others' colours.
   bool prior_start = true;
+  // The mean of the cameras' deviations from their priors (camera axes) is held at zero after
+  // every round: a motion of all cameras together is what colour consistency sees least
+  // (HoldMeanDeviation); the common part is the LiDAR's and the extrinsic's (the patch BA's D).
   bool hold_mean_rotation = true;
   bool hold_mean_translation = true;
   int hold_window = 0;  // images the mean is taken over (centred on each image); 0: all
