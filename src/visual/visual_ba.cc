@@ -47,6 +47,14 @@ void AddCommonOffsetPriors(const VisualBAOptions& options, const std::vector<Rig
   }
 }
 
+// Positions into `images` of the images that move as one: RigShotGroups over their shots and
+// cameras.
+std::vector<std::vector<size_t>> ShotGroupsOf(const VisualFrames& frames, const std::vector<image_t>& images) {
+  std::vector<uint32_t> shots, cameras;
+  for (image_t id : images) shots.push_back(frames.shots.at(id)), cameras.push_back(frames.CameraOf(id).camera_id);
+  return RigShotGroups(shots, cameras);
+}
+
 // Outlier rejection, a step of its own between two solves: removes the photometric blocks whose
 // cost is above factor^2 times the median block cost (their `cost` becomes null); returns how
 // many it removed.
@@ -270,10 +278,8 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(Reconstruction* rec) const {
   if (options_.rig_rigid) {
     // The leader is the image of the rig's first camera, so D is that camera's correction.
     const std::vector<image_t> images(config_.images.begin(), config_.images.end());
-    std::vector<uint32_t> shots, cameras;
-    for (image_t id : images) shots.push_back(frames.shots.at(id)), cameras.push_back(frames.CameraOf(id).camera_id);
     std::map<image_t, image_t> leader_of;
-    for (const std::vector<size_t>& group : RigShotGroups(shots, cameras)) {
+    for (const std::vector<size_t>& group : ShotGroupsOf(frames, images)) {
       for (size_t k : group) leader_of[images[k]] = images[group[0]];
     }
     for (image_t id : images) {
@@ -467,9 +473,9 @@ VisualBAResult RunVisualBA(const VisualFrames& frames, const std::vector<Rigid3d
   // The images that move as one: a rigid rig's shots (leader first), else each image alone.
   std::vector<std::vector<size_t>> groups;
   if (options.rig_rigid && !frames.shots.empty()) {
-    std::vector<uint32_t> cameras;
-    for (size_t i = 0; i < n; ++i) cameras.push_back(frames.CameraOf(i).camera_id);
-    groups = RigShotGroups(frames.shots, cameras);
+    std::vector<image_t> all(n);
+    std::iota(all.begin(), all.end(), image_t(0));
+    groups = ShotGroupsOf(frames, all);
   } else {
     for (size_t i = 0; i < n; ++i) groups.push_back({i});
   }
