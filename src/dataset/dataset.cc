@@ -57,6 +57,14 @@ std::vector<std::string> DatasetInputPaths(const Dataset& dataset) {
   return paths;
 }
 
+std::vector<uint32_t> RigShotsOfFrames(const Dataset& dataset) {
+  std::vector<uint32_t> shots;
+  if (dataset.rig.cameras.size() > 1) {
+    for (const CameraFrame& f : dataset.camera_frames) shots.push_back(f.shot);
+  }
+  return shots;
+}
+
 std::vector<std::vector<size_t>> NearestShotImagesOfScans(const Dataset& dataset, const std::vector<bool>& use_camera) {
   std::vector<size_t> used;  // in time order
   for (size_t i = 0; i < dataset.camera_frames.size(); ++i) {

@@ -90,6 +90,10 @@ struct Dataset {
 // Every loader calls it last.
 void SortImagesAndNumberShots(Dataset* dataset);
 
+// Per camera frame its shot, for a rig of several cameras; empty for one camera (each of its
+// frames is a shot of its own), which is what the shot-aware steps take as "no rig".
+std::vector<uint32_t> RigShotsOfFrames(const Dataset& dataset);
+
 // Per LiDAR frame: the images (camera frame indices) of the shot nearest it in time among the
 // images with `use_camera[i]`, in rig camera order: the camera frames that colour that scan. At
 // least one image must be used.

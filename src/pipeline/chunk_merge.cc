@@ -75,11 +75,7 @@ MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vec
     }
   }
   if (run_dirs.size() != plan.chunks.size()) throw OptionError("one run folder per chunk is needed");
-  std::vector<uint32_t> shots;
-  if (d.rig.cameras.size() > 1) {
-    for (const CameraFrame& f : d.camera_frames) shots.push_back(f.shot);
-  }
-  const std::vector<size_t> owner = FrameOwners(plan, shots);
+  const std::vector<size_t> owner = FrameOwners(plan, RigShotsOfFrames(d));
 
   MergedChunks merged;
   merged.world_from_cam.resize(n);

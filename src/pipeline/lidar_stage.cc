@@ -70,16 +70,12 @@ LidarStageResult RunLidarStage(const Dataset& dataset, const LidarStageOptions& 
     for (const Eigen::Vector3d& x : scans[j]) result.scan_points_world[j].push_back((result.world_from_lidar[j] * x).cast<float>());
   }
   std::vector<double> camera_times, lidar_times;
-  std::vector<uint32_t> camera_shots;
   std::vector<Rigid3d> cams;
-  for (const CameraFrame& f : dataset.camera_frames) {
-    camera_times.push_back(f.timestamp), cams.push_back(f.world_from_cam);
-    if (dataset.rig.cameras.size() > 1) camera_shots.push_back(f.shot);
-  }
+  for (const CameraFrame& f : dataset.camera_frames) camera_times.push_back(f.timestamp), cams.push_back(f.world_from_cam);
   for (const LidarFrame& f : dataset.lidar_frames) lidar_times.push_back(f.timestamp);
   result.world_from_cam = UpdateCameraPoses(camera_times, cams, lidar_times, before, result.world_from_lidar);
   result.visibility = std::make_unique<VisibilityMap>(scans, result.world_from_lidar, lidar_times, camera_times, options.visibility,
-                                                      camera_shots);
+                                                      RigShotsOfFrames(dataset));
   return result;
 }
 
