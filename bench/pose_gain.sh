@@ -11,12 +11,15 @@ set -euo pipefail
 common=(--no-keyframes --frames "$frames" --dataset "$drive")
 "$lvba" run --quiet "${common[@]}" --skip-visual-ba --no-eval --overwrite --out "$out/B" > /dev/null
 "$lvba" run --quiet "${common[@]}" "$@" --overwrite --out "$out/A" > /dev/null
-"$lvba" eval "${common[@]}" --model "$out/B/sparse/0" --exposures "$out/A/exposures.txt" \
-  --lidar-poses "$out/A/poses/lidar_poses.txt" --overwrite --out "$out/B_scored" > "$out/B_scored.log" 2>&1
-for run in A B; do
-  "$lvba" eval "${common[@]}" --model "$out/$run/sparse/0" --exposures "$out/A/exposures.txt" --held-out \
-    --lidar-poses "$out/A/poses/lidar_poses.txt" --overwrite --out "$out/${run}_held_out" > "$out/${run}_held_out.log" 2>&1
-done
+score() {  # RUN NAME [eval flags]: RUN's cameras with A's exposures and LiDAR poses into OUT/NAME
+  local run=$1 name=$2
+  shift 2
+  "$lvba" eval "${common[@]}" --model "$out/$run/sparse/0" --exposures "$out/A/exposures.txt" "$@" \
+    --lidar-poses "$out/A/poses/lidar_poses.txt" --overwrite --out "$out/$name" > "$out/$name.log" 2>&1
+}
+score B B_scored
+score A A_held_out --held-out
+score B B_held_out --held-out
 a=$(jq '.metrics.final' "$out/A/report.json")
 b=$(jq '.summary' "$out/B_scored/report.json")
 jq -rn --argjson a "$a" --argjson b "$b" \

@@ -19,15 +19,20 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The true exposure of every image, and its perturbed input pose.
+void ExposuresAndInputPoses(const Dataset& d, std::vector<double>* exposures, std::vector<Rigid3d>* poses) {
+  for (const CameraFrame& f : d.camera_frames) {
+    exposures->push_back(d.ground_truth->exposures.at(f.name));
+    poses->push_back(f.world_from_cam);
+  }
+}
+
 TEST(MapAlignment, BringsPerturbedCamerasToTheTruth) {
   const testing::VisualStreet street(4, 0.03, 0.3);
   const Dataset& d = street.dataset;
   std::vector<double> exposures;
   std::vector<Rigid3d> start;
-  for (const CameraFrame& f : d.camera_frames) {
-    exposures.push_back(d.ground_truth->exposures.at(f.name));
-    start.push_back(f.world_from_cam);
-  }
+  ExposuresAndInputPoses(d, &exposures, &start);
   // Priors (the LiDAR's camera poses, here the truth) five times looser than the defaults: the
   // images, not the priors, must place the cameras; the priors' mean still holds the common mode.
   MapAlignmentOptions options;
@@ -74,14 +79,10 @@ TEST(MapAlignment, StartsFromThePriorsOnlyWhereTheMapAgreesWithThemBetter) {
   const testing::VisualStreet street(4, 0.03, 0.3);
   const Dataset& d = street.dataset;
   std::vector<double> exposures;
-  std::vector<Rigid3d> perturbed;
-  for (const CameraFrame& f : d.camera_frames) {
-    exposures.push_back(d.ground_truth->exposures.at(f.name));
-    perturbed.push_back(f.world_from_cam);
-  }
+  std::vector<Rigid3d> poses;
+  ExposuresAndInputPoses(d, &exposures, &poses);
   MapAlignmentOptions options;
   options.rounds_per_level = 1;
-  std::vector<Rigid3d> poses = perturbed;
   const MapAlignmentResult bad_given =
       RunMapAlignment(d, street.lidar.world_from_lidar, Rigid3d(), exposures, 0.0, false, options, &poses);
   EXPECT_TRUE(bad_given.started_at_prior);

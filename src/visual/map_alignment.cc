@@ -394,7 +394,8 @@ ShotOutcome AlignShot(const std::vector<ShotMember>& members, const MapAlignment
   Matrix6d h;
   Vector6d g;
   std::vector<double> per_member(m, 0);
-  double cost = total(photometric(out.pose, &per_member, &h, &g), out.pose);
+  // Without iterations (the start's measurement) the cost is all that is needed.
+  double cost = total(photometric(out.pose, &per_member, options.max_iterations > 0 ? &h : nullptr, &g), out.pose);
   out.cost_before = out.cost_after = per_member;
   for (int it = 0; it < options.max_iterations; ++it) {
     Matrix6d system = h;
