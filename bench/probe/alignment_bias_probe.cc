@@ -5,7 +5,8 @@
 // recording's input cameras or from the truth, with options given as key=value:
 //   voxel=0.05 blur=2,1 huber=12 rounds=2 hold=0|1 prior_t=0.02 prior_r=0.5 start=input|truth
 // and prints the cameras' mean signed error in their own axes (x right, y down, z forward, cm),
-// the median errors, and the evaluation's PSNR at the aligned and the true poses.
+// the median errors, and the evaluation's PSNR at the aligned and the true poses, with the paper's
+// colouring and held out.
 
 #include <algorithm>
 #include <cstdio>
@@ -75,15 +76,19 @@ int Main(int argc, char** argv) {
   mean /= poses.size();
   std::sort(errors.begin(), errors.end());
   std::sort(turns.begin(), turns.end());
-  auto psnr = [&](const std::vector<Rigid3d>& p) {
+  auto psnr = [&](const std::vector<Rigid3d>& p, bool held_out) {
     EvaluationInput in = InputFromDataset(d);
     in.world_from_cam = p;
     in.exposures = exposures;
-    return Evaluate(in, EvaluationOptions()).psnr;
+    EvaluationOptions evaluation;
+    evaluation.held_out = held_out;
+    return Evaluate(in, evaluation).psnr;
   };
-  std::printf("mean error (camera axes, cm) x %.2f y %.2f z %.2f; median |error| %.2f cm %.3f deg; PSNR %.3f (truth %.3f)\n",
-              100 * mean.x(), 100 * mean.y(), 100 * mean.z(), 100 * errors[errors.size() / 2], turns[turns.size() / 2], psnr(poses),
-              psnr(d.ground_truth->world_from_cam));
+  std::printf("mean error (camera axes, cm) x %.2f y %.2f z %.2f; median |error| %.2f cm %.3f deg; PSNR %.3f (truth %.3f), "
+              "held out %.3f (truth %.3f)\n",
+              100 * mean.x(), 100 * mean.y(), 100 * mean.z(), 100 * errors[errors.size() / 2], turns[turns.size() / 2],
+              psnr(poses, false), psnr(d.ground_truth->world_from_cam, false), psnr(poses, true),
+              psnr(d.ground_truth->world_from_cam, true));
   return 0;
 }
 

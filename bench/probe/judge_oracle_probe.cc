@@ -1,0 +1,155 @@
+// judge_oracle_probe DATASET FRAMES MODEL_DIR EXPOSURES LIDAR_POSES [OUT_TUM] [key=value ...]
+//
+// How much can per-frame camera poses gain under `lvba eval` at all? A ceiling for the visual
+// BA's pose part (issue 16): with the exposures and LiDAR poses held, each camera's pose is moved
+// by a derivative-free pattern search to maximise that image's own held-out PSNR (the evaluation's
+// render of the map coloured by the other half of the shots at their given poses). What no
+// per-frame search finds, no pose refinement judged this way can deliver. Keys:
+//   step_cm=2 step_deg=0.05 min_step_cm=0.25 rounds=2
+// A round searches every frame against the other half's map; the next round recolours the maps
+// from the searched poses. Prints the held-out and the paper protocol's PSNR at the given and at
+// the searched poses, and how far the search moved the cameras; OUT_TUM gets the searched
+// camera poses (TUM, camera-clock times, one camera only).
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "colmap_io/model_io.h"
+#include "dataset/dataset_loader.h"
+#include "dataset/frame_cache.h"
+#include "evaluation/evaluator.h"
+#include "evaluation/image_metrics.h"
+
+namespace lvba {
+namespace {
+
+struct SearchOptions {
+  double step_m = 0.02, step_deg = 0.05, min_step_m = 0.0025;
+  int rounds = 2;
+};
+
+double FramePsnr(const Dataset& d, const EvaluationInput& in, size_t i, const RadianceMap& map, const Rigid3d& world_from_cam,
+                 const ImageRgb8& raw, const RenderOptions& render) {
+  const RenderedImage r = RenderRadianceMap(map, in.cameras.at(d.camera_frames[i].camera), world_from_cam.Inverse(),
+                                            in.exposures[i], render);
+  return MaskedPsnr(r.image, raw, r.valid);
+}
+
+// Pattern search over the six axes of the camera frame; the steps halve when no axis improves.
+Rigid3d SearchPose(const Dataset& d, const EvaluationInput& in, size_t i, const RadianceMap& map, const SearchOptions& s,
+                   const RenderOptions& render) {
+  const std::shared_ptr<const ImageRgb8> raw = ReadCameraImage(d, i);
+  Rigid3d best = in.world_from_cam[i];
+  double best_psnr = FramePsnr(d, in, i, map, best, *raw, render);
+  double step_m = s.step_m, step_rad = s.step_deg * M_PI / 180;
+  while (step_m >= s.min_step_m) {
+    bool improved = false;
+    for (int axis = 0; axis < 6; ++axis) {
+      for (double sign : {1.0, -1.0}) {
+        Eigen::Vector3d t = Eigen::Vector3d::Zero(), phi = Eigen::Vector3d::Zero();
+        if (axis < 3) t[axis] = sign * step_m;
+        else phi[axis - 3] = sign * step_rad;
+        const Rigid3d trial = best * Rigid3d(ExpSO3(phi), t);
+        const double p = FramePsnr(d, in, i, map, trial, *raw, render);
+        if (p > best_psnr) best_psnr = p, best = trial, improved = true;
+      }
+    }
+    if (!improved) step_m /= 2, step_rad /= 2;
+  }
+  return best;
+}
+
+double Score(const EvaluationInput& in, bool held_out) {
+  EvaluationOptions options;
+  options.held_out = held_out;
+  return Evaluate(in, options).psnr;
+}
+
+int Main(int argc, char** argv) {
+  if (argc < 6) {
+    std::fprintf(stderr, "usage: judge_oracle_probe DATASET FRAMES MODEL_DIR EXPOSURES LIDAR_POSES [OUT_TUM] [key=value ...]\n");
+    return 2;
+  }
+  DatasetLoadOptions load;
+  load.select_keyframes = false;
+  ParseFrameRange(argv[2], &load);
+  const Dataset d = LoadDataset(argv[1], load);
+  EvaluationInput in = InputFromDataset(d);
+  ApplyModel(ReadModel(argv[3]), argv[3], &in);
+  ApplyExposures(ReadExposuresFile(argv[4]), argv[4], &in);
+  ApplyLidarPoses(argv[5], &in);
+  std::string out_tum;
+  SearchOptions s;
+  for (int a = 6; a < argc; ++a) {
+    const std::string arg = argv[a];
+    const size_t eq = arg.find('=');
+    if (eq == std::string::npos) {
+      out_tum = arg;
+      continue;
+    }
+    const std::string key = arg.substr(0, eq);
+    const double value = std::stod(arg.substr(eq + 1));
+    if (key == "step_cm") s.step_m = value / 100;
+    else if (key == "step_deg") s.step_deg = value;
+    else if (key == "min_step_cm") s.min_step_m = value / 100;
+    else if (key == "rounds") s.rounds = static_cast<int>(value);
+    else {
+      std::fprintf(stderr, "unknown key %s\n", key.c_str());
+      return 2;
+    }
+  }
+  const std::vector<Rigid3d> given = in.world_from_cam;
+  std::printf("given poses: held out %.3f dB, paper protocol %.3f dB\n", Score(in, true), Score(in, false));
+  const EvaluationOptions defaults;
+  std::vector<size_t> frames;
+  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
+    if (in.evaluated[i]) frames.push_back(i);
+  }
+  for (int round = 0; round < s.rounds; ++round) {
+    // maps[h] renders half h (shot rank parity), coloured by the other half, as --held-out does.
+    std::vector<RadianceMap> maps;
+    for (int h : {0, 1}) {
+      std::vector<bool> colours(d.camera_frames.size(), false);
+      for (size_t k = 0; k < frames.size(); ++k) colours[frames[k]] = int(k % 2) != h;
+      maps.push_back(BuildRadianceMap(d, in.world_from_lidar, in.world_from_cam, in.exposures, colours, defaults.map));
+    }
+    std::vector<Rigid3d> searched = in.world_from_cam;
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long k = 0; k < static_cast<long>(frames.size()); ++k) {
+      searched[frames[k]] = SearchPose(d, in, frames[k], maps[k % 2], s, defaults.render);
+    }
+    in.world_from_cam = searched;
+    std::vector<double> moved_cm, turned_deg;
+    for (size_t i : frames) {
+      moved_cm.push_back(100 * TranslationDifference(in.world_from_cam[i], given[i]));
+      turned_deg.push_back(RotationDifferenceDeg(in.world_from_cam[i].rotation, given[i].rotation));
+    }
+    std::sort(moved_cm.begin(), moved_cm.end());
+    std::sort(turned_deg.begin(), turned_deg.end());
+    std::printf("round %d: held out %.3f dB, paper protocol %.3f dB; moved median %.2f cm (max %.2f), turned median %.3f deg (max %.3f)\n",
+                round + 1, Score(in, true), Score(in, false), moved_cm[moved_cm.size() / 2], moved_cm.back(),
+                turned_deg[turned_deg.size() / 2], turned_deg.back());
+    std::fflush(stdout);
+  }
+  if (!out_tum.empty()) {
+    std::ofstream f(out_tum);
+    f.precision(9);
+    for (size_t i : frames) {
+      const Rigid3d& p = in.world_from_cam[i];
+      f << std::fixed << d.camera_frames[i].timestamp + d.rig.cameras[d.camera_frames[i].camera].time_offset << " "
+        << p.translation.x() << " " << p.translation.y() << " " << p.translation.z() << " " << p.rotation.x() << " "
+        << p.rotation.y() << " " << p.rotation.z() << " " << p.rotation.w() << "\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace lvba
+
+int main(int argc, char** argv) { return lvba::Main(argc, argv); }
