@@ -5,7 +5,9 @@
 // by a derivative-free pattern search to maximise that image's own held-out PSNR (the evaluation's
 // render of the map coloured by the other half of the shots at their given poses). What no
 // per-frame search finds, no pose refinement judged this way can deliver. Keys:
-//   step_cm=2 step_deg=0.05 min_step_cm=0.25 rounds=2
+//   step_cm=2 step_deg=0.05 min_step_cm=0.25 rounds=2 common=0|1
+// common=1 first searches one offset shared by every camera (in each camera's own frame: the
+// direction a per-frame search against a fixed map cannot see), scored by the mean held-out PSNR.
 // A round searches every frame against the other half's map; the next round recolours the maps
 // from the searched poses. Prints the held-out and the paper protocol's PSNR at the given and at
 // the searched poses, and how far the search moved the cameras; OUT_TUM gets the searched
@@ -31,6 +33,7 @@ namespace {
 struct SearchOptions {
   double step_m = 0.02, step_deg = 0.05, min_step_m = 0.0025;
   int rounds = 2;
+  bool common = false;
 };
 
 double FramePsnr(const Dataset& d, const EvaluationInput& in, size_t i, const RadianceMap& map, const Rigid3d& world_from_cam,
@@ -70,6 +73,40 @@ double Score(const EvaluationInput& in, bool held_out) {
   return Evaluate(in, options).psnr;
 }
 
+// The same pattern search over one offset applied to every camera, each evaluation a whole
+// held-out `lvba eval` (the maps recoloured at every trial).
+void SearchCommonOffset(const SearchOptions& s, EvaluationInput* in) {
+  const std::vector<Rigid3d> start = in->world_from_cam;
+  Rigid3d best_offset;
+  double best_psnr = Score(*in, true);
+  auto apply = [&](const Rigid3d& offset) {
+    for (size_t i = 0; i < start.size(); ++i) in->world_from_cam[i] = start[i] * offset;
+  };
+  double step_m = s.step_m, step_rad = s.step_deg * M_PI / 180;
+  while (step_m >= s.min_step_m) {
+    bool improved = false;
+    for (int axis = 0; axis < 6; ++axis) {
+      for (double sign : {1.0, -1.0}) {
+        Eigen::Vector3d t = Eigen::Vector3d::Zero(), phi = Eigen::Vector3d::Zero();
+        if (axis < 3) t[axis] = sign * step_m;
+        else phi[axis - 3] = sign * step_rad;
+        const Rigid3d trial = best_offset * Rigid3d(ExpSO3(phi), t);
+        apply(trial);
+        const double p = Score(*in, true);
+        if (p > best_psnr) best_psnr = p, best_offset = trial, improved = true;
+      }
+    }
+    if (!improved) step_m /= 2, step_rad /= 2;
+  }
+  apply(best_offset);
+  const Eigen::AngleAxisd turn(best_offset.rotation);
+  const Eigen::Vector3d turn_deg = turn.axis() * turn.angle() * 180 / M_PI;
+  std::printf("common offset (camera axes): %.2f %.2f %.2f cm, %.3f %.3f %.3f deg; held out %.3f dB, paper protocol %.3f dB\n",
+              100 * best_offset.translation.x(), 100 * best_offset.translation.y(), 100 * best_offset.translation.z(),
+              turn_deg.x(), turn_deg.y(), turn_deg.z(), best_psnr, Score(*in, false));
+  std::fflush(stdout);
+}
+
 int Main(int argc, char** argv) {
   if (argc < 6) {
     std::fprintf(stderr, "usage: judge_oracle_probe DATASET FRAMES MODEL_DIR EXPOSURES LIDAR_POSES [OUT_TUM] [key=value ...]\n");
@@ -98,6 +135,7 @@ int Main(int argc, char** argv) {
     else if (key == "step_deg") s.step_deg = value;
     else if (key == "min_step_cm") s.min_step_m = value / 100;
     else if (key == "rounds") s.rounds = static_cast<int>(value);
+    else if (key == "common") s.common = value != 0;
     else {
       std::fprintf(stderr, "unknown key %s\n", key.c_str());
       return 2;
@@ -105,6 +143,7 @@ int Main(int argc, char** argv) {
   }
   const std::vector<Rigid3d> given = in.world_from_cam;
   std::printf("given poses: held out %.3f dB, paper protocol %.3f dB\n", Score(in, true), Score(in, false));
+  if (s.common) SearchCommonOffset(s, &in);
   const EvaluationOptions defaults;
   std::vector<size_t> frames;
   for (size_t i = 0; i < d.camera_frames.size(); ++i) {
