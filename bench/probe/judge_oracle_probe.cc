@@ -5,7 +5,7 @@
 // by a derivative-free pattern search to maximise that image's own held-out PSNR (the evaluation's
 // render of the map coloured by the other half of the shots at their given poses). What no
 // per-frame search finds, no pose refinement judged this way can deliver. Keys:
-//   step_cm=2 step_deg=0.05 min_step_cm=0.25 rounds=2 common=0|1
+//   step_cm=2 step_deg=0.05 min_step_cm=0.25 rounds=2 common=0|1 render=points|splat
 // common=1 first searches one offset shared by every camera (in each camera's own frame: the
 // direction a per-frame search against a fixed map cannot see), scored by the mean held-out PSNR.
 // A round searches every frame against the other half's map; the next round recolours the maps
@@ -34,6 +34,7 @@ struct SearchOptions {
   double step_m = 0.02, step_deg = 0.05, min_step_m = 0.0025;
   int rounds = 2;
   bool common = false;
+  RenderOptions render;  // the judge's, `lvba eval --render`
 };
 
 double FramePsnr(const Dataset& d, const EvaluationInput& in, size_t i, const RadianceMap& map, const Rigid3d& world_from_cam,
@@ -67,9 +68,10 @@ Rigid3d SearchPose(const Dataset& d, const EvaluationInput& in, size_t i, const 
   return best;
 }
 
-double Score(const EvaluationInput& in, bool held_out) {
+double Score(const EvaluationInput& in, bool held_out, const SearchOptions& s) {
   EvaluationOptions options;
   options.held_out = held_out;
+  options.render = s.render;
   return Evaluate(in, options).psnr;
 }
 
@@ -78,7 +80,7 @@ double Score(const EvaluationInput& in, bool held_out) {
 void SearchCommonOffset(const SearchOptions& s, EvaluationInput* in) {
   const std::vector<Rigid3d> start = in->world_from_cam;
   Rigid3d best_offset;
-  double best_psnr = Score(*in, true);
+  double best_psnr = Score(*in, true, s);
   auto apply = [&](const Rigid3d& offset) {
     for (size_t i = 0; i < start.size(); ++i) in->world_from_cam[i] = start[i] * offset;
   };
@@ -92,7 +94,7 @@ void SearchCommonOffset(const SearchOptions& s, EvaluationInput* in) {
         else phi[axis - 3] = sign * step_rad;
         const Rigid3d trial = best_offset * Rigid3d(ExpSO3(phi), t);
         apply(trial);
-        const double p = Score(*in, true);
+        const double p = Score(*in, true, s);
         if (p > best_psnr) best_psnr = p, best_offset = trial, improved = true;
       }
     }
@@ -103,7 +105,7 @@ void SearchCommonOffset(const SearchOptions& s, EvaluationInput* in) {
   const Eigen::Vector3d turn_deg = turn.axis() * turn.angle() * 180 / M_PI;
   std::printf("common offset (camera axes): %.2f %.2f %.2f cm, %.3f %.3f %.3f deg; held out %.3f dB, paper protocol %.3f dB\n",
               100 * best_offset.translation.x(), 100 * best_offset.translation.y(), 100 * best_offset.translation.z(),
-              turn_deg.x(), turn_deg.y(), turn_deg.z(), best_psnr, Score(*in, false));
+              turn_deg.x(), turn_deg.y(), turn_deg.z(), best_psnr, Score(*in, false, s));
   std::fflush(stdout);
 }
 
@@ -130,6 +132,13 @@ int Main(int argc, char** argv) {
       continue;
     }
     const std::string key = arg.substr(0, eq);
+    if (key == "render") {
+      if (!RenderModeFromName(arg.substr(eq + 1), &s.render.mode)) {
+        std::fprintf(stderr, "render must be points or splat\n");
+        return 2;
+      }
+      continue;
+    }
     const double value = std::stod(arg.substr(eq + 1));
     if (key == "step_cm") s.step_m = value / 100;
     else if (key == "step_deg") s.step_deg = value;
@@ -142,7 +151,7 @@ int Main(int argc, char** argv) {
     }
   }
   const std::vector<Rigid3d> given = in.world_from_cam;
-  std::printf("given poses: held out %.3f dB, paper protocol %.3f dB\n", Score(in, true), Score(in, false));
+  std::printf("given poses: held out %.3f dB, paper protocol %.3f dB\n", Score(in, true, s), Score(in, false, s));
   if (s.common) SearchCommonOffset(s, &in);
   const EvaluationOptions defaults;
   std::vector<size_t> frames;
@@ -160,7 +169,7 @@ int Main(int argc, char** argv) {
     std::vector<Rigid3d> searched = in.world_from_cam;
 #pragma omp parallel for schedule(dynamic, 1)
     for (long k = 0; k < static_cast<long>(frames.size()); ++k) {
-      searched[frames[k]] = SearchPose(d, in, frames[k], maps[k % 2], s, defaults.render);
+      searched[frames[k]] = SearchPose(d, in, frames[k], maps[k % 2], s, s.render);
     }
     in.world_from_cam = searched;
     std::vector<double> moved_cm, turned_deg;
@@ -171,7 +180,7 @@ int Main(int argc, char** argv) {
     std::sort(moved_cm.begin(), moved_cm.end());
     std::sort(turned_deg.begin(), turned_deg.end());
     std::printf("round %d: held out %.3f dB, paper protocol %.3f dB; moved median %.2f cm (max %.2f), turned median %.3f deg (max %.3f)\n",
-                round + 1, Score(in, true), Score(in, false), moved_cm[moved_cm.size() / 2], moved_cm.back(),
+                round + 1, Score(in, true, s), Score(in, false, s), moved_cm[moved_cm.size() / 2], moved_cm.back(),
                 turned_deg[turned_deg.size() / 2], turned_deg.back());
     std::fflush(stdout);
   }
