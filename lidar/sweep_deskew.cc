@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 
+#include "geometry/twist.h"
+
 namespace lvba {
 
 double SweepFraction(const Eigen::Vector3d& p, bool clockwise) {
@@ -14,14 +16,14 @@ double SweepFraction(const Eigen::Vector3d& p, bool clockwise) {
 
 namespace {
 
-// The pose at fraction f: piecewise between start, the reference (identity) and end; small
-// motions, so rotation by scaling the rotation vector.
+// The pose at fraction f: piecewise between start, the reference (identity) and end, on the
+// constant-velocity screw from the reference to either end (on a turn a straight segment would
+// cut the arc's chord).
 Rigid3d PoseAt(const SweepMotion& m, double f) {
   const Rigid3d& far = f < m.reference_fraction ? m.ref_from_start : m.ref_from_end;
   const double span = f < m.reference_fraction ? m.reference_fraction : 1.0 - m.reference_fraction;
   const double w = span > 0 ? std::abs(f - m.reference_fraction) / span : 0.0;
-  const Eigen::AngleAxisd aa(far.rotation);
-  return Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(w * aa.angle(), aa.axis())), w * far.translation);
+  return InterpolateConstantTwist(Rigid3d(), far, w);
 }
 
 }  // namespace

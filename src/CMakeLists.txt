@@ -14,6 +14,7 @@ add_library(lvba_core
   geometry/pose_noise.cc
   geometry/rigid3.cc
   geometry/timed_pose.cc
+  geometry/twist.cc
   camera/camera_model.cc
   scene/camera.cc
   scene/reconstruction.cc

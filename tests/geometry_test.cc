@@ -5,6 +5,7 @@
 
 #include "geometry/rigid3.h"
 #include "geometry/timed_pose.h"
+#include "geometry/twist.h"
 #include "support/temp_dir.h"
 #include "util/error.h"
 
@@ -59,6 +60,46 @@ TEST(Rigid3d, InterpolationEndpointsAndMidpoint) {
   const Rigid3d mid = InterpolateRigid3d(a, b, 0.5);
   EXPECT_NEAR(RotationDifferenceDeg(mid.rotation, a.rotation), 45.0, 1e-9);
   EXPECT_LT((mid.translation - Eigen::Vector3d(1, 0, 0)).norm(), 1e-12);
+}
+
+TEST(Twist, ExpUndoesLogAtAnyAngle) {
+  std::mt19937 rng(4);
+  for (int i = 0; i < 50; ++i) {
+    Rigid3d t = RandomRigid(&rng);
+    if (i % 10 == 0) t.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(1e-8 * i, Eigen::Vector3d::UnitY()));  // near identity
+    if (i % 10 == 1) t.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI - 1e-6, Eigen::Vector3d(1, 2, 3).normalized()));
+    const Rigid3d back = ExpRigid3d(LogRigid3d(t));
+    EXPECT_LT(RotationDifferenceDeg(back.rotation, t.rotation), 1e-9) << i;
+    EXPECT_LT((back.translation - t.translation).norm(), 1e-9) << i;
+    EXPECT_LE(LogRigid3d(t).tail<3>().norm(), M_PI + 1e-12);
+  }
+}
+
+// A sensor on a circle of radius 9 m at 10 m/s, facing along its path (the simulator's loop):
+// its velocity is constant in its own frame, so the screw between two poses 0.1 s apart passes
+// through every pose in between and beyond, where slerp/lerp cuts the chord 1.4 cm inside.
+TEST(Twist, ConstantVelocityTurnIsInterpolatedExactly) {
+  const double radius = 9, speed = 10;
+  auto world_from_sensor = [&](double t) {
+    const double angle = speed * t / radius;
+    return Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(angle + M_PI / 2, Eigen::Vector3d::UnitZ())),
+                   Eigen::Vector3d(radius * std::cos(angle), radius * std::sin(angle), 1.4));
+  };
+  const Rigid3d a = world_from_sensor(0.3), b = world_from_sensor(0.4);
+  for (double s : {-0.5, 0.0, 0.2, 0.5, 0.9, 1.0, 1.7}) {
+    const Rigid3d truth = world_from_sensor(0.3 + 0.1 * s);
+    const Rigid3d screw = InterpolateConstantTwist(a, b, s);
+    EXPECT_LT((screw.translation - truth.translation).norm(), 1e-9) << s;
+    EXPECT_LT(RotationDifferenceDeg(screw.rotation, truth.rotation), 1e-9) << s;
+  }
+  const double chord_error = (InterpolateRigid3d(a, b, 0.5).translation - world_from_sensor(0.35).translation).norm();
+  EXPECT_GT(chord_error, 0.013);
+  // InterpolatePose follows the screw.
+  const std::vector<TimedPose> trajectory = {{0.3, a}, {0.4, b}};
+  EXPECT_LT((InterpolatePose(trajectory, 0.32).translation - world_from_sensor(0.32).translation).norm(), 1e-9);
+  // On a straight path the screw is the straight segment.
+  const Rigid3d c(a.rotation, a.translation + a.rotation * Eigen::Vector3d(0, 0, 1));
+  EXPECT_LT((InterpolateConstantTwist(a, c, 0.25).translation - InterpolateRigid3d(a, c, 0.25).translation).norm(), 1e-12);
 }
 
 TEST(TimedPose, TumLineRoundTripIsExact) {

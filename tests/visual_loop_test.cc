@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numeric>
 
 #include "evaluation/pose_metrics.h"
@@ -55,6 +56,36 @@ TEST(VisualLoop, GlobalScenePointsAlignTheRevisitBetter) {
   // Both improve on the start over the whole loop.
   EXPECT_LT(a.final->pose_errors->translation_aligned.median, a.after_lidar_ba->pose_errors->translation_aligned.median);
   EXPECT_LT(b.final->pose_errors->translation_aligned.median, b.after_lidar_ba->pose_errors->translation_aligned.median);
+}
+
+// The whole run on a fast loop (30 frames for 1.05 turns: 12.6 deg and 1.9 m between frames),
+// LiDAR at the truth. The cameras' priors are the LiDAR trajectory at the image times (20 ms after
+// each scan); slerp/lerp between scans cut the arc's chord and put every prior 3.5 cm inside the
+// loop, and the map alignment, which holds the mean deviation from the priors, moved all cameras
+// there (mean lateral error -3.16 cm, median 3.3 cm). On the constant-velocity screw the priors
+// lie on the arc: measured 0.03 cm mean lateral error, median 1.3 cm, better than the LiDAR BA's
+// cameras (1.7 cm).
+TEST(VisualLoop, FastTurnsLeaveNoSidewaysBias) {
+  testing::TempDir dir;
+  SimulatorOptions s;
+  s.frames = 30;
+  s.width = 320, s.height = 240;
+  s.trajectory = "loop";
+  s.lidar = "spinning32";
+  s.lidar_drift_m = s.lidar_drift_deg = 0;
+  s.seed = 7;
+  const Dataset d = testing::SimulateAndLoadAllFrames(s, dir / "loop");
+  const RunResult r = RunPipeline(d, RunOptions(), dir / "run");
+  ASSERT_TRUE(r.final && r.after_lidar_ba);
+  const std::vector<Rigid3d>& gt = d.ground_truth->world_from_cam;
+  double lateral = 0;  // mean error along each true camera's x axis (towards the loop's outside)
+  for (size_t i = 0; i < gt.size(); ++i) {
+    lateral += (gt[i].rotation.inverse() * (r.world_from_cam[i].translation - gt[i].translation)).x();
+  }
+  lateral /= gt.size();
+  EXPECT_LT(std::abs(lateral), 0.005);
+  EXPECT_LT(r.final->pose_errors->translation_aligned.median, 0.02);
+  EXPECT_LT(r.final->pose_errors->translation_aligned.median, r.after_lidar_ba->pose_errors->translation_aligned.median);
 }
 
 }  // namespace

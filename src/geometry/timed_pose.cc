@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "geometry/twist.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/nearest_in_time.h"
@@ -76,7 +77,7 @@ Rigid3d InterpolatePose(const std::vector<TimedPose>& sorted_poses, double times
   const double span = b.timestamp - a.timestamp;
   const double s = span > 0 ? (timestamp - a.timestamp) / span : 0.0;
   // At most one segment's length beyond the ends: farther out constant velocity is a guess.
-  return InterpolateRigid3d(a.world_from_sensor, b.world_from_sensor, std::clamp(s, -1.0, 2.0));
+  return InterpolateConstantTwist(a.world_from_sensor, b.world_from_sensor, std::clamp(s, -1.0, 2.0));
 }
 
 std::vector<TimedPose> ReadTumFileWithCount(const std::string& path, size_t expected, const std::string& of_what) {

@@ -22,7 +22,6 @@ std::string FormatTumLine(const TimedPose& pose);
 
 // Reads a TUM file, skipping '#' comments and blank lines. Throws IoError / FormatError.
 std::vector<TimedPose> ReadTumFile(const std::string& path);
-// Written atomically (temporary file, then rename).
 // ReadTumFile that also demands `expected` poses ("... but there are N <of_what>").
 std::vector<TimedPose> ReadTumFileWithCount(const std::string& path, size_t expected, const std::string& of_what);
 // The poses of a TUM file at the given times, each within 1 ms of a line; throws FormatError
@@ -30,14 +29,16 @@ std::vector<TimedPose> ReadTumFileWithCount(const std::string& path, size_t expe
 std::vector<Rigid3d> PosesAtTimes(const std::string& tum_path, const std::vector<double>& times, const std::string& what);
 // Throws FormatError naming the file and the first pose whose time does not increase.
 void CheckTimestampsIncrease(const std::vector<TimedPose>& poses, const std::string& path);
+// Written atomically (temporary file, then rename).
 void WriteTumFile(const std::string& path, const std::vector<TimedPose>& poses);
 
 // Index of the pose nearest in time in a time-sorted trajectory (must be non-empty).
 size_t NearestPoseIndex(const std::vector<TimedPose>& sorted_poses, double timestamp);
 
-// world_from_sensor at `timestamp` by slerp/lerp between the two bracketing poses of a
-// time-sorted trajectory. Outside the covered interval the first/last segment's motion is
-// continued (constant velocity) for up to that segment's duration, then held.
+// world_from_sensor at `timestamp` on the constant-velocity screw between the two bracketing
+// poses of a time-sorted trajectory (geometry/twist.h: on a turn, slerp/lerp would cut the
+// arc's chord). Outside the covered interval the first/last segment's motion is continued for
+// up to that segment's duration, then held.
 Rigid3d InterpolatePose(const std::vector<TimedPose>& sorted_poses, double timestamp);
 
 }  // namespace lvba
