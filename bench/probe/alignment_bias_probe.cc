@@ -67,13 +67,17 @@ int Main(int argc, char** argv) {
   RunMapAlignment(d, lidar.world_from_lidar, Rigid3d(), exposures, 0.0, false, options, &poses);
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   std::vector<double> errors, turns;
+  Eigen::Vector3d mean_turn = Eigen::Vector3d::Zero();  // deg, camera axes
   for (size_t i = 0; i < poses.size(); ++i) {
     const Rigid3d& truth = d.ground_truth->world_from_cam[i];
     mean += truth.rotation.inverse() * (poses[i].translation - truth.translation);
+    const Eigen::AngleAxisd turn(truth.rotation.inverse() * poses[i].rotation);
+    mean_turn += turn.axis() * turn.angle() * 180 / M_PI;
     errors.push_back(TranslationDifference(poses[i], truth));
     turns.push_back(RotationDifferenceDeg(poses[i].rotation, truth.rotation));
   }
   mean /= poses.size();
+  mean_turn /= poses.size();
   std::sort(errors.begin(), errors.end());
   std::sort(turns.begin(), turns.end());
   auto psnr = [&](const std::vector<Rigid3d>& p, bool held_out) {
@@ -84,9 +88,9 @@ int Main(int argc, char** argv) {
     evaluation.held_out = held_out;
     return Evaluate(in, evaluation).psnr;
   };
-  std::printf("mean error (camera axes, cm) x %.2f y %.2f z %.2f; median |error| %.2f cm %.3f deg; PSNR %.3f (truth %.3f), "
+  std::printf("mean error (camera axes, cm) x %.2f y %.2f z %.2f, turn (deg) %.3f %.3f %.3f; median |error| %.2f cm %.3f deg; PSNR %.3f (truth %.3f), "
               "held out %.3f (truth %.3f)\n",
-              100 * mean.x(), 100 * mean.y(), 100 * mean.z(), 100 * errors[errors.size() / 2], turns[turns.size() / 2],
+              100 * mean.x(), 100 * mean.y(), 100 * mean.z(), mean_turn.x(), mean_turn.y(), mean_turn.z(), 100 * errors[errors.size() / 2], turns[turns.size() / 2],
               psnr(poses, false), psnr(d.ground_truth->world_from_cam, false), psnr(poses, true),
               psnr(d.ground_truth->world_from_cam, true));
   return 0;
