@@ -44,12 +44,13 @@ double FramePsnr(const Dataset& d, const EvaluationInput& in, size_t i, const Ra
   return MaskedPsnr(r.image, raw, r.valid);
 }
 
-// Pattern search over the six axes of the camera frame; the steps halve when no axis improves.
-Rigid3d SearchPose(const Dataset& d, const EvaluationInput& in, size_t i, const RadianceMap& map, const SearchOptions& s,
-                   const RenderOptions& render) {
-  const std::shared_ptr<const ImageRgb8> raw = ReadCameraImage(d, i);
-  Rigid3d best = in.world_from_cam[i];
-  double best_psnr = FramePsnr(d, in, i, map, best, *raw, render);
+// Pattern search for the offset (in the camera frame, right-multiplied) that maximises `score`,
+// from identity, over the six axes; the steps halve when no axis improves. Returns the offset
+// and sets *best_score.
+template <typename Score>
+Rigid3d PatternSearch(const SearchOptions& s, const Score& score, double* best_score) {
+  Rigid3d best;
+  *best_score = score(best);
   double step_m = s.step_m, step_rad = s.step_deg * M_PI / 180;
   while (step_m >= s.min_step_m) {
     bool improved = false;
@@ -59,13 +60,22 @@ Rigid3d SearchPose(const Dataset& d, const EvaluationInput& in, size_t i, const 
         if (axis < 3) t[axis] = sign * step_m;
         else phi[axis - 3] = sign * step_rad;
         const Rigid3d trial = best * Rigid3d(ExpSO3(phi), t);
-        const double p = FramePsnr(d, in, i, map, trial, *raw, render);
-        if (p > best_psnr) best_psnr = p, best = trial, improved = true;
+        const double p = score(trial);
+        if (p > *best_score) *best_score = p, best = trial, improved = true;
       }
     }
     if (!improved) step_m /= 2, step_rad /= 2;
   }
   return best;
+}
+
+// One camera against a fixed map.
+Rigid3d SearchPose(const Dataset& d, const EvaluationInput& in, size_t i, const RadianceMap& map, const SearchOptions& s) {
+  const std::shared_ptr<const ImageRgb8> raw = ReadCameraImage(d, i);
+  double psnr = 0;
+  const Rigid3d offset = PatternSearch(
+      s, [&](const Rigid3d& o) { return FramePsnr(d, in, i, map, in.world_from_cam[i] * o, *raw, s.render); }, &psnr);
+  return in.world_from_cam[i] * offset;
 }
 
 double Score(const EvaluationInput& in, bool held_out, const SearchOptions& s) {
@@ -75,31 +85,21 @@ double Score(const EvaluationInput& in, bool held_out, const SearchOptions& s) {
   return Evaluate(in, options).psnr;
 }
 
-// The same pattern search over one offset applied to every camera, each evaluation a whole
-// held-out `lvba eval` (the maps recoloured at every trial).
+// One offset applied to every camera, each trial a whole held-out `lvba eval` (the maps
+// recoloured every time).
 void SearchCommonOffset(const SearchOptions& s, EvaluationInput* in) {
   const std::vector<Rigid3d> start = in->world_from_cam;
-  Rigid3d best_offset;
-  double best_psnr = Score(*in, true, s);
   auto apply = [&](const Rigid3d& offset) {
     for (size_t i = 0; i < start.size(); ++i) in->world_from_cam[i] = start[i] * offset;
   };
-  double step_m = s.step_m, step_rad = s.step_deg * M_PI / 180;
-  while (step_m >= s.min_step_m) {
-    bool improved = false;
-    for (int axis = 0; axis < 6; ++axis) {
-      for (double sign : {1.0, -1.0}) {
-        Eigen::Vector3d t = Eigen::Vector3d::Zero(), phi = Eigen::Vector3d::Zero();
-        if (axis < 3) t[axis] = sign * step_m;
-        else phi[axis - 3] = sign * step_rad;
-        const Rigid3d trial = best_offset * Rigid3d(ExpSO3(phi), t);
-        apply(trial);
-        const double p = Score(*in, true, s);
-        if (p > best_psnr) best_psnr = p, best_offset = trial, improved = true;
-      }
-    }
-    if (!improved) step_m /= 2, step_rad /= 2;
-  }
+  double best_psnr = 0;
+  const Rigid3d best_offset = PatternSearch(
+      s,
+      [&](const Rigid3d& o) {
+        apply(o);
+        return Score(*in, true, s);
+      },
+      &best_psnr);
   apply(best_offset);
   const Eigen::AngleAxisd turn(best_offset.rotation);
   const Eigen::Vector3d turn_deg = turn.axis() * turn.angle() * 180 / M_PI;
@@ -169,7 +169,7 @@ int Main(int argc, char** argv) {
     std::vector<Rigid3d> searched = in.world_from_cam;
 #pragma omp parallel for schedule(dynamic, 1)
     for (long k = 0; k < static_cast<long>(frames.size()); ++k) {
-      searched[frames[k]] = SearchPose(d, in, frames[k], maps[k % 2], s, s.render);
+      searched[frames[k]] = SearchPose(d, in, frames[k], maps[k % 2], s);
     }
     in.world_from_cam = searched;
     std::vector<double> moved_cm, turned_deg;
