@@ -1,8 +1,8 @@
 #pragma once
 // Motion at constant velocity on SE(3). A sensor whose linear and angular velocity are constant in
-// its own frame (a car or a walker turning steadily) moves on a screw: a = b only after rotating
-// and translating together. Interpolating its pose by slerp of the rotation and lerp of the
-// position cuts the arc's chord instead: at 10 m/s and 60 deg/s, LiDAR frames 0.1 s apart, the
+// its own frame (a car or a walker turning steadily) moves along a screw, turning while it
+// travels, so its path between two poses is an arc. Interpolating its pose by slerp of the
+// rotation and lerp of the position cuts the arc's chord instead: at 10 m/s and 60 deg/s, LiDAR frames 0.1 s apart, the
 // chord passes 1.3 cm inside the arc at mid-frame, and a camera prior taken there carries that
 // error sideways.
 
