@@ -158,18 +158,19 @@ int Main(int argc, char** argv) {
   for (size_t i = 0; i < d.camera_frames.size(); ++i) {
     if (in.evaluated[i]) frames.push_back(i);
   }
+  const std::vector<int> half = HeldOutHalves(d, in.evaluated);
   for (int round = 0; round < s.rounds; ++round) {
-    // maps[h] renders half h (shot rank parity), coloured by the other half, as --held-out does.
+    // maps[h] renders half h, coloured by the other half, as --held-out does.
     std::vector<RadianceMap> maps;
     for (int h : {0, 1}) {
-      std::vector<bool> colours(d.camera_frames.size(), false);
-      for (size_t k = 0; k < frames.size(); ++k) colours[frames[k]] = int(k % 2) != h;
+      std::vector<bool> colours(d.camera_frames.size());
+      for (size_t i : frames) colours[i] = half[i] == 1 - h;
       maps.push_back(BuildRadianceMap(d, in.world_from_lidar, in.world_from_cam, in.exposures, colours, defaults.map));
     }
     std::vector<Rigid3d> searched = in.world_from_cam;
 #pragma omp parallel for schedule(dynamic, 1)
     for (long k = 0; k < static_cast<long>(frames.size()); ++k) {
-      searched[frames[k]] = SearchPose(d, in, frames[k], maps[k % 2], s);
+      searched[frames[k]] = SearchPose(d, in, frames[k], maps[half[frames[k]]], s);
     }
     in.world_from_cam = searched;
     std::vector<double> moved_cm, turned_deg;

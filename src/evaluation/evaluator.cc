@@ -177,26 +177,18 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
     if (input.evaluated[i]) frames.push_back(i);
   }
   // Which map renders each evaluated image: the one map, or with held-out colouring the map of
-  // the other half of the shots (halves by the rank of the shot among the evaluated ones, so a
-  // rig's images of one shot fall in the same half).
+  // the other half of the shots.
   std::vector<int> half_of(d.camera_frames.size(), 0);
   auto start = std::chrono::steady_clock::now();
   std::vector<std::shared_ptr<const RadianceMap>> maps;
   if (options.held_out) {
-    std::map<uint32_t, size_t> shot_rank;
-    for (size_t i : frames) shot_rank.emplace(d.camera_frames[i].shot, 0);
-    if (shot_rank.size() < 2) throw OptionError("held-out colouring needs at least two evaluated shots");
-    size_t rank = 0;
-    for (auto& [shot, r] : shot_rank) r = rank++;
-    std::vector<std::vector<bool>> colours_half(2, std::vector<bool>(d.camera_frames.size(), false));
-    for (size_t i : frames) {
-      half_of[i] = static_cast<int>(shot_rank.at(d.camera_frames[i].shot) % 2);
-      colours_half[half_of[i]][i] = true;
-    }
+    half_of = HeldOutHalves(d, input.evaluated);
     // maps[h] renders half h, so it is coloured by the other half.
     for (int h : {0, 1}) {
+      std::vector<bool> colours(d.camera_frames.size());
+      for (size_t i : frames) colours[i] = half_of[i] == 1 - h;
       maps.push_back(std::make_shared<const RadianceMap>(BuildRadianceMap(
-          d, input.world_from_lidar, input.world_from_cam, input.exposures, colours_half[1 - h], options.map)));
+          d, input.world_from_lidar, input.world_from_cam, input.exposures, colours, options.map)));
     }
     result.map_points = std::max(maps[0]->Size(), maps[1]->Size());
   } else {
@@ -261,6 +253,21 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
     if (result.map) WriteRadianceMapPly(options.dump_dir + "/map_rgb.ply", *result.map);
   }
   return result;
+}
+
+std::vector<int> HeldOutHalves(const Dataset& dataset, const std::vector<bool>& evaluated) {
+  std::map<uint32_t, size_t> shot_rank;
+  for (size_t i = 0; i < dataset.camera_frames.size(); ++i) {
+    if (evaluated[i]) shot_rank.emplace(dataset.camera_frames[i].shot, 0);
+  }
+  if (shot_rank.size() < 2) throw OptionError("held-out colouring needs at least two evaluated shots");
+  size_t rank = 0;
+  for (auto& [shot, r] : shot_rank) r = rank++;
+  std::vector<int> half(dataset.camera_frames.size(), -1);
+  for (size_t i = 0; i < dataset.camera_frames.size(); ++i) {
+    if (evaluated[i]) half[i] = static_cast<int>(shot_rank.at(dataset.camera_frames[i].shot) % 2);
+  }
+  return half;
 }
 
 std::string EvaluationProtocolJson(const EvaluationResult& result) { return ProtocolObject(result).dump(); }

@@ -88,6 +88,11 @@ struct EvaluationResult {
 
 EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions& options);
 
+// Held-out colouring's halves: per camera frame 0 or 1 by the rank of its shot among the
+// evaluated ones (a rig's images of one shot share a half), -1 where not evaluated. Throws
+// OptionError with fewer than two evaluated shots.
+std::vector<int> HeldOutHalves(const Dataset& dataset, const std::vector<bool>& evaluated);
+
 // report.json: {"summary": {psnr, ssim, coverage, n_images, cameras: [{name, psnr, ssim, coverage,
 // n_images}] for a rig of several cameras}, "protocol": {render, colouring ("all" or "held_out"), voxel_size_m,
 // min_depth_m, min_range_m, max_range_m (null: no limit), max_splat_px (splat only)}, "images": [...], "map": {...},
