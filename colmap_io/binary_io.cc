@@ -1,4 +1,5 @@
 #include "colmap_io/binary_io.h"
+#include "util/readable_file.h"
 
 #include <cerrno>
 #include <fstream>
@@ -7,6 +8,7 @@
 namespace lvba {
 
 BinaryReader::BinaryReader(std::string path) : path_(std::move(path)) {
+  RequireReadableFile(path_, "the file");
   std::ifstream file(path_, std::ios::binary);
   if (!file) throw IoError(path_ + ": cannot open for reading (" + std::strerror(errno) + ")");
   data_.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());

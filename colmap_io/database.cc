@@ -8,6 +8,7 @@
 
 #include "colmap_io/database_schema.h"
 #include "util/error.h"
+#include "util/readable_file.h"
 
 namespace lvba {
 namespace {
@@ -49,13 +50,18 @@ class Statement {
     const unsigned char* t = sqlite3_column_text(stmt_, col);
     return t ? reinterpret_cast<const char*>(t) : "";
   }
-  // The blob of a column, checked to hold exactly rows*cols elements of `elem_bytes`.
-  std::vector<char> Blob(int col, size_t expected_bytes, const std::string& what) const {
+  // The blob of a column, checked to hold exactly `rows` x `cols` elements of `elem_bytes` each.
+  // The expected size is compared by division, not by multiplying the counts: a corrupt header's
+  // rows * cols * elem_bytes can wrap around to the blob's size (or end in a huge allocation).
+  std::vector<char> Blob(int col, int64_t rows, int64_t cols, size_t elem_bytes, const std::string& what) const {
     const void* data = sqlite3_column_blob(stmt_, col);
     const size_t bytes = static_cast<size_t>(sqlite3_column_bytes(stmt_, col));
-    if (bytes != expected_bytes) {
-      throw FormatError(path_ + ": " + what + ": blob has " + std::to_string(bytes) +
-                        " bytes, expected " + std::to_string(expected_bytes));
+    const size_t row_bytes = static_cast<size_t>(cols) * elem_bytes;  // cols is small: checked by the callers
+    const bool fits = rows >= 0 && cols > 0 && bytes % row_bytes == 0 && bytes / row_bytes == static_cast<size_t>(rows);
+    if (!fits) {
+      throw FormatError(path_ + ": " + what + ": blob has " + std::to_string(bytes) + " bytes, expected " +
+                        std::to_string(rows) + " x " + std::to_string(cols) + " elements of " +
+                        std::to_string(elem_bytes) + " bytes");
     }
     std::vector<char> out(bytes);
     if (bytes > 0) std::memcpy(out.data(), data, bytes);
@@ -82,7 +88,7 @@ template <int N>
 Eigen::Matrix<double, N, 1> ColumnDoubles(const Statement& s, int col, const std::string& what,
                                           const Eigen::Matrix<double, N, 1>& fallback) {
   if (s.IsNull(col) || s.Bytes(col) == 0) return fallback;
-  const std::vector<char> blob = s.Blob(col, N * sizeof(double), what);
+  const std::vector<char> blob = s.Blob(col, 1, N, sizeof(double), what);
   Eigen::Matrix<double, N, 1> v;
   std::memcpy(v.data(), blob.data(), blob.size());
   return v;
@@ -101,7 +107,7 @@ FeatureMatches DecodeMatches(const Statement& s, int rows_col, const std::string
     throw FormatError(what + ": expected M x 2 uint32 matches, found " + std::to_string(rows) +
                       " x " + std::to_string(cols));
   }
-  const std::vector<char> blob = s.Blob(rows_col + 2, rows * 2 * sizeof(uint32_t), what);
+  const std::vector<char> blob = s.Blob(rows_col + 2, rows, 2, sizeof(uint32_t), what);
   FeatureMatches matches(rows);
   std::memcpy(matches.data(), blob.data(), blob.size());
   return matches;
@@ -207,7 +213,7 @@ Database Database::Create(const std::string& path) {
 }
 
 Database Database::Open(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw IoError(path + ": no such database file");
+  RequireReadableFile(path, "the COLMAP database");
   sqlite3* handle = nullptr;
   if (sqlite3_open_v2(path.c_str(), &handle, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
     const std::string message = handle ? sqlite3_errmsg(handle) : "out of memory";
@@ -359,7 +365,7 @@ std::vector<Camera> Database::ReadAllCameras() const {
     camera.width = static_cast<uint64_t>(s.Int(2));
     camera.height = static_cast<uint64_t>(s.Int(3));
     const size_t n = CameraModelNumParams(camera.model_id);
-    const std::vector<char> blob = s.Blob(4, n * sizeof(double), what + " params");
+    const std::vector<char> blob = s.Blob(4, 1, static_cast<int64_t>(n), sizeof(double), what + " params");
     camera.params.resize(n);
     std::memcpy(camera.params.data(), blob.data(), blob.size());
     camera.has_prior_focal_length = s.Int(5) != 0;
@@ -402,8 +408,10 @@ std::vector<Keypoint> Database::ReadKeypoints(image_t image_id) const {
     throw FormatError(what + ": expected N x 2, 4 or 6 float32, found " + std::to_string(rows) +
                       " x " + std::to_string(cols));
   }
-  const std::vector<char> blob = s.Blob(2, rows * cols * sizeof(float), what);
-  const float* v = reinterpret_cast<const float*>(blob.data());
+  const std::vector<char> blob = s.Blob(2, rows, cols, sizeof(float), what);
+  std::vector<float> values(blob.size() / sizeof(float));
+  std::memcpy(values.data(), blob.data(), blob.size());  // a char buffer is not a float array
+  const float* v = values.data();
   std::vector<Keypoint> keypoints(rows);
   for (int64_t i = 0; i < rows; ++i) {
     const float* r = v + i * cols;

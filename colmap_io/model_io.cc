@@ -1,6 +1,7 @@
 #include "colmap_io/model_io.h"
 
 #include <filesystem>
+#include <vector>
 #include <iomanip>
 
 #include "colmap_io/model_binary.h"
@@ -17,11 +18,15 @@ namespace fs = std::filesystem;
 constexpr const char* kNormalsFile = "points3D_normals.txt";
 constexpr const char* kExposuresFile = "exposures.txt";
 
-bool HasAll(const std::string& dir, const char* ext) {
+// The model files of one kind (".bin" or ".txt") that are not there. A link counts as there even
+// when it leads nowhere, so that its reader says what is wrong with it.
+std::vector<std::string> MissingFiles(const std::string& dir, const char* ext) {
+  std::vector<std::string> missing;
   for (const char* base : {"cameras", "images", "points3D"}) {
-    if (!fs::exists(dir + "/" + base + ext)) return false;
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(dir + "/" + base + ext, ec))) missing.push_back(std::string(base) + ext);
   }
-  return true;
+  return missing;
 }
 
 void ReadNormals(const std::string& path, Reconstruction* reconstruction) {
@@ -84,16 +89,25 @@ void WriteExposuresFile(const std::string& path, const Reconstruction& reconstru
 
 Reconstruction ReadModel(const std::string& dir) {
   Reconstruction reconstruction;
-  if (HasAll(dir, ".bin")) {
+  const std::vector<std::string> missing_bin = MissingFiles(dir, ".bin"), missing_txt = MissingFiles(dir, ".txt");
+  if (missing_bin.empty()) {
     ReadModelBinary(dir, &reconstruction);
-  } else if (HasAll(dir, ".txt")) {
+  } else if (missing_txt.empty()) {
     ReadModelText(dir, &reconstruction);
   } else {
-    throw IoError(dir + ": not a COLMAP sparse model (expected cameras, images and points3D as "
+    // Named from the kind that is nearer complete: the files a user most likely lost.
+    const std::vector<std::string>& missing = missing_bin.size() <= missing_txt.size() ? missing_bin : missing_txt;
+    std::string names;
+    for (const std::string& m : missing) names += (names.empty() ? "" : ", ") + m;
+    throw IoError(dir + ": not a COLMAP sparse model: " + names + " missing (expected cameras, images and points3D as "
                         ".bin or .txt)");
   }
   const std::string problem = reconstruction.Validate();
-  if (!problem.empty()) throw FormatError(dir + ": inconsistent model: " + problem);
+  if (!problem.empty()) {
+    // Each file parsed on its own; which one lost the record the others refer to cannot be told.
+    const char* ext = missing_bin.empty() ? ".bin" : ".txt";
+    throw FormatError(dir + ": inconsistent model (cameras" + ext + ", images" + ext + ", points3D" + ext + "): " + problem);
+  }
   if (fs::exists(dir + "/" + kNormalsFile)) {
     ReadNormals(dir + "/" + kNormalsFile, &reconstruction);
   }

@@ -4,7 +4,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
-#include <omp.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,6 +11,7 @@
 
 #include "lidar/plane_cost.h"
 #include "util/progress.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 namespace {
@@ -38,40 +38,35 @@ void Assemble(const std::vector<PlaneVoxel>& voxels, const std::vector<Rigid3d>&
               int free_scans, std::vector<Eigen::MatrixXd>* scratch, Eigen::VectorXd* g, Eigen::MatrixXd* h,
               double* cost) {
   const int dim = 6 * free_scans;
-  const int threads = omp_get_max_threads();
+  const int threads = LoopThreads();
   scratch->resize(threads);
   std::vector<Eigen::VectorXd> gs(threads, Eigen::VectorXd::Zero(dim));
   std::vector<double> costs(threads, 0.0);
-#pragma omp parallel
-  {
-    const int t = omp_get_thread_num();
+  // One index per thread under the static schedule: each thread touches its own pages first.
+  ParallelForStatic(threads, [&](long, int t) { (*scratch)[t].setZero(dim, dim); });
+  ParallelForStatic(static_cast<long>(voxels.size()), [&](long v, int t) {
     Eigen::MatrixXd& ht = (*scratch)[t];
-    ht.setZero(dim, dim);  // each thread touches its own pages first
-#pragma omp for schedule(static)
-    for (long v = 0; v < static_cast<long>(voxels.size()); ++v) {
-      const PlaneVoxel& voxel = voxels[v];
-      const PlaneCostDerivatives d = PlaneCostWithDerivatives(WorldClusters(voxel, poses));
-      costs[t] += d.cost;
-      for (size_t a = 0; a < voxel.scans.size(); ++a) {
-        const int pa = param[voxel.scans[a]];
-        if (pa < 0) continue;
-        gs[t].segment<6>(6 * pa) += d.gradient[a];
-        // voxel.scans is sorted and param increasing in the scan index, so pb > pa for b > a.
-        for (size_t b = a; b < voxel.scans.size(); ++b) {
-          const int pb = param[voxel.scans[b]];
-          if (pb >= 0) ht.block<6, 6>(6 * pa, 6 * pb) += d.HessianBlock(a, b);
-        }
+    const PlaneVoxel& voxel = voxels[v];
+    const PlaneCostDerivatives d = PlaneCostWithDerivatives(WorldClusters(voxel, poses));
+    costs[t] += d.cost;
+    for (size_t a = 0; a < voxel.scans.size(); ++a) {
+      const int pa = param[voxel.scans[a]];
+      if (pa < 0) continue;
+      gs[t].segment<6>(6 * pa) += d.gradient[a];
+      // voxel.scans is sorted and param increasing in the scan index, so pb > pa for b > a.
+      for (size_t b = a; b < voxel.scans.size(); ++b) {
+        const int pb = param[voxel.scans[b]];
+        if (pb >= 0) ht.block<6, 6>(6 * pa, 6 * pb) += d.HessianBlock(a, b);
       }
     }
-  }
+  });
   *g = gs[0];
   *cost = costs[0];
   for (int t = 1; t < threads; ++t) *g += gs[t], *cost += costs[t];
   std::swap(*h, (*scratch)[0]);
   for (int t = 1; t < threads; ++t) {
     const Eigen::MatrixXd& ht = (*scratch)[t];
-#pragma omp parallel for schedule(static)
-    for (long c = 0; c < dim; ++c) h->col(c).head(c + 1) += ht.col(c).head(c + 1);
+    ParallelFor(dim, [&](long c) { h->col(c).head(c + 1) += ht.col(c).head(c + 1); }, 64);
   }
 }
 
@@ -125,14 +120,13 @@ std::string LidarBAOptions::Check() const {
 double TotalPlaneCost(const std::vector<PlaneVoxel>& voxels, const std::vector<Rigid3d>& poses, double* mean_thickness) {
   // Per-voxel values summed in voxel order: the same total for any thread count.
   std::vector<double> costs(voxels.size()), thicknesses(voxels.size());
-#pragma omp parallel for schedule(static)
-  for (long v = 0; v < static_cast<long>(voxels.size()); ++v) {
+  ParallelFor(static_cast<long>(voxels.size()), [&](long v) {
     const std::vector<PointCluster> world = WorldClusters(voxels[v], poses);
     double n = 0;
     for (const PointCluster& w : world) n += w.n;
     costs[v] = PlaneCost(world);
     thicknesses[v] = std::sqrt(std::max(0.0, costs[v] / n));
-  }
+  });
   double cost = 0, thickness = 0;
   for (size_t v = 0; v < voxels.size(); ++v) cost += costs[v], thickness += thicknesses[v];
   if (mean_thickness != nullptr) *mean_thickness = voxels.empty() ? 0.0 : thickness / voxels.size();

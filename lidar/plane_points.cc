@@ -1,6 +1,7 @@
 #include "lidar/plane_points.h"
 
 #include "geometry/voxel_key.h"
+#include "util/parallel_for.h"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -14,8 +15,7 @@ std::vector<PlanePoint> ExtractPlanePoints(const std::vector<PlaneVoxel>& voxels
                                            const std::vector<std::vector<Eigen::Vector3d>>& scans,
                                            const std::vector<Rigid3d>& world_from_scan, double spacing) {
   std::vector<std::vector<PlanePoint>> per_voxel(voxels.size());
-#pragma omp parallel for schedule(dynamic, 16)
-  for (long v = 0; v < static_cast<long>(voxels.size()); ++v) {
+  ParallelFor(static_cast<long>(voxels.size()), [&](long v) {
     const PlaneVoxel& voxel = voxels[v];
     PointCluster merged;
     Eigen::Vector3d sensors = Eigen::Vector3d::Zero();
@@ -51,7 +51,7 @@ std::vector<PlanePoint> ExtractPlanePoints(const std::vector<PlaneVoxel>& voxels
       point.scans.assign(c.scans.begin(), c.scans.end());
       per_voxel[v].push_back(std::move(point));
     }
-  }
+  }, 16);
   std::vector<PlanePoint> out;
   for (auto& points : per_voxel) {
     for (auto& p : points) out.push_back(std::move(p));

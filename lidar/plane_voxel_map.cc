@@ -1,6 +1,7 @@
 #include "lidar/plane_voxel_map.h"
 
 #include "geometry/voxel_key.h"
+#include "util/parallel_for.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -89,13 +90,12 @@ std::vector<PlaneVoxel> BuildPlaneVoxels(const std::vector<std::vector<Eigen::Ve
                                                            std::make_move_iterator(roots.end()));
   std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<std::vector<PlaneVoxel>> per_root(sorted.size());
-#pragma omp parallel for schedule(dynamic, 64)
-  for (long r = 0; r < static_cast<long>(sorted.size()); ++r) {
+  ParallelFor(static_cast<long>(sorted.size()), [&](long r) {
     const VoxelKey& k = sorted[r].first;
     const Eigen::Vector3d center = (Eigen::Vector3d(k.x, k.y, k.z) + Eigen::Vector3d::Constant(0.5)) * options.root_voxel_size;
     Cut(scans, world, offsets, std::move(sorted[r].second), center, options.root_voxel_size, 0, options,
         &per_root[r]);
-  }
+  }, 64);
   std::vector<PlaneVoxel> out;
   for (auto& v : per_root) {
     for (auto& voxel : v) out.push_back(std::move(voxel));

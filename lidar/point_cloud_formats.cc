@@ -9,6 +9,7 @@
 
 #include "util/error.h"
 #include "util/text_lines.h"
+#include "util/readable_file.h"
 
 namespace lvba {
 namespace {
@@ -22,6 +23,7 @@ struct Field {
 };
 
 std::vector<char> ReadAll(const std::string& path) {
+  RequireReadableFile(path, "the scan");
   std::ifstream file(path, std::ios::binary);
   if (!file) throw IoError(path + ": cannot open for reading");
   return std::vector<char>((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());

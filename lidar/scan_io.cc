@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -9,6 +10,7 @@
 #include "lidar/point_cloud_formats.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/readable_file.h"
 
 namespace lvba {
 namespace {
@@ -20,6 +22,7 @@ std::string LowerExtension(const std::string& path) {
 }
 
 ScanReadResult ReadKittiBin(const std::string& path) {
+  RequireReadableFile(path, "the scan");
   std::ifstream file(path, std::ios::binary);
   if (!file) throw IoError(path + ": cannot open scan for reading");
   const std::vector<char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
@@ -30,7 +33,8 @@ ScanReadResult ReadKittiBin(const std::string& path) {
   ScanReadResult result;
   const size_t n = bytes.size() / (4 * sizeof(float));
   result.points.reserve(n);
-  const float* v = reinterpret_cast<const float*>(bytes.data());
+  std::vector<float> v(4 * n);
+  std::memcpy(v.data(), bytes.data(), v.size() * sizeof(float));  // a char buffer is not a float array
   for (size_t i = 0; i < n; ++i) {
     if (!std::isfinite(v[4 * i]) || !std::isfinite(v[4 * i + 1]) || !std::isfinite(v[4 * i + 2])) {
       ++result.num_non_finite_dropped;
@@ -49,7 +53,6 @@ bool IsScanFile(const std::string& path) {
 }
 
 ScanReadResult ReadScan(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw IoError(path + ": scan file not found");
   const std::string ext = LowerExtension(path);
   if (ext == ".bin") return ReadKittiBin(path);
   if (ext == ".pcd") return ReadPcd(path);

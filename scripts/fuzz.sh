@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (tests/fuzz: COLMAP .bin and .txt models, scans in .bin/.pcd/.ply,
-# the folder format) with clang + ASan + UBSan in build-fuzz/ and runs each for a bounded time.
+# the folder format, ROS message definitions and messages, chunk plans, chunk run reports) with
+# clang + ASan + UBSan in build-fuzz/ and runs each for a bounded time.
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET (default 60)] [TARGET ...]
-#   targets: colmap_binary colmap_text scans folder_format (default: all)
+#   targets: colmap_binary colmap_text scans folder_format ros_messages chunk_plan chunk_report
+#   (default: all)
 # The corpus grows in build-fuzz/corpus/TARGET (seeded from the target's own valid files); a
 # crashing input lands in build-fuzz/crashes/TARGET/ and the script exits 1. Fix the bug, then copy
 # the input to tests/fuzz/regressions/TARGET/: fuzz_regression_tests replays it in every test run.
@@ -11,7 +13,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(colmap_binary colmap_text scans folder_format)
+[ ${#targets[@]} -gt 0 ] || targets=(colmap_binary colmap_text scans folder_format ros_messages chunk_plan chunk_report)
 
 missing=()
 for p in clang libclang-rt-14-dev libomp-dev; do

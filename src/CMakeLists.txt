@@ -11,6 +11,10 @@ add_library(lvba_core
   util/peak_memory.cc
   util/run_log.cc
   util/process_pool.cc
+  util/parallel_for.cc
+  util/readable_file.cc
+  util/termination.cc
+  util/output_lock.cc
   geometry/pose_noise.cc
   geometry/rigid3.cc
   geometry/timed_pose.cc

@@ -29,12 +29,12 @@ endfunction()
 # The fuzz targets' bodies: run by libFuzzer (tests/fuzz, LVBA_FUZZ=ON) and, on seeds, regression
 # inputs and fixed mutations, by fuzz_regression_tests in every build.
 add_library(lvba_fuzz_targets fuzz/fuzz_targets.cc)
-target_link_libraries(lvba_fuzz_targets PUBLIC lvba_test_support lvba_colmap_io lvba_dataset lvba_lidar)
+target_link_libraries(lvba_fuzz_targets PUBLIC lvba_test_support lvba_colmap_io lvba_dataset lvba_lidar lvba_pipeline)
 if(LVBA_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-lvba_add_test(core_tests unit geometry_test.cc camera_model_test.cc reconstruction_test.cc)
+lvba_add_test(core_tests unit geometry_test.cc camera_model_test.cc reconstruction_test.cc parallel_for_test.cc)
 lvba_add_test(colmap_io_tests unit model_io_test.cc database_test.cc)
 lvba_add_test(colmap_interop_tests integration colmap_interop_test.cc)
 lvba_add_test(cli_tests integration cli_test.cc output_folder_test.cc)
@@ -66,7 +66,8 @@ target_link_libraries(visual_tests PRIVATE lvba_visual lvba_pipeline lvba_test_p
 lvba_add_test(visual_ba_tests integration photometric_adjuster_test.cc visual_ba_test.cc visual_rig_error_test.cc visual_loop_test.cc
               visual_rig_test.cc map_alignment_test.cc)
 target_link_libraries(visual_ba_tests PRIVATE lvba_visual lvba_pipeline lvba_test_pipeline_support)
-lvba_add_test(run_tests integration run_test.cc run_faults_test.cc degenerate_scene_test.cc trainer_outputs_test.cc)
+lvba_add_test(run_tests integration run_test.cc run_faults_test.cc run_signals_test.cc degenerate_scene_test.cc
+              trainer_outputs_test.cc)
 target_link_libraries(run_tests PRIVATE lvba_pipeline)
 target_compile_definitions(run_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>")
 add_dependencies(run_tests lvba)
@@ -103,3 +104,9 @@ add_dependencies(kitti_rosbag_tests lvba lvba_write_test_bag)
 lvba_add_test(slurm_tests integration slurm_test.cc)
 target_compile_definitions(slurm_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>" LVBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(slurm_tests lvba)
+
+# Every input kind broken every way, through the binary (tests/fault_matrix_test.cc).
+lvba_add_test(fault_matrix_tests integration fault_matrix_test.cc)
+target_compile_definitions(fault_matrix_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>"
+                           LVBA_WRITE_TEST_BAG="$<TARGET_FILE:lvba_write_test_bag>")
+add_dependencies(fault_matrix_tests lvba lvba_write_test_bag)

@@ -31,6 +31,14 @@ void ExecSql(const std::string& path, const std::string& sql) {
   sqlite3_close(db);
 }
 
+// A database of one camera and two images (ids 1 and 2), for rows written by hand.
+void CreateWithTwoImages(const std::string& path) {
+  Database db = Database::Create(path);
+  db.WriteCamera(MakeCamera(1));
+  db.WriteImage({1, "a.png", 1, std::nullopt, std::nullopt});
+  db.WriteImage({2, "b.png", 1, std::nullopt, std::nullopt});
+}
+
 TEST(Database, PairIdIsColmaps) {
   EXPECT_EQ(ImagePairToPairId(1, 2), 2147483647ull * 1 + 2);
   EXPECT_EQ(ImagePairToPairId(7, 3), 2147483647ull * 3 + 7);
@@ -182,15 +190,30 @@ TEST(Database, CorruptBlobsAreFormatErrors) {
   EXPECT_THROW(Database::Open(path).ReadAllCameras(), FormatError);
 }
 
+// Counts whose product wraps around to the blob's size: 2^61 + 1 keypoints of 2 float32 are
+// "8 bytes" in 64-bit arithmetic. The reader must compare by division, never allocate for them.
+TEST(Database, CountsThatWrapAroundAreFormatErrors) {
+  TempDir dir;
+  const std::string path = dir / "d.db";
+  CreateWithTwoImages(path);
+  ExecSql(path, "INSERT INTO keypoints VALUES(1, 2305843009213693953, 2, x'0000803f00000040');");
+  try {
+    Database::Open(path).ReadKeypoints(1);
+    FAIL() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("blob has 8 bytes, expected 2305843009213693953 x 2"), std::string::npos)
+        << e.what();
+  }
+  // Matches: 2^61 + 1 pairs of uint32 are "8 bytes" too.
+  ExecSql(path, "INSERT INTO matches VALUES(" + std::to_string(ImagePairToPairId(1, 2)) +
+                    ", 2305843009213693953, 2, x'0000000001000000');");
+  EXPECT_THROW(Database::Open(path).ReadMatches(1, 2), FormatError);
+}
+
 TEST(Database, ReadsTwoAndFourColumnKeypoints) {
   TempDir dir;
   const std::string path = dir / "d.db";
-  {
-    Database db = Database::Create(path);
-    db.WriteCamera(MakeCamera(1));
-    db.WriteImage({1, "a.png", 1, std::nullopt, std::nullopt});
-    db.WriteImage({2, "b.png", 1, std::nullopt, std::nullopt});
-  }
+  CreateWithTwoImages(path);
   // Two float32 (x, y) = (1, 2); four float32 (x, y, scale 2, orientation 0).
   ExecSql(path, "INSERT INTO keypoints VALUES(1, 1, 2, x'0000803f00000040');");
   ExecSql(path, "INSERT INTO keypoints VALUES(2, 1, 4, x'0000803f000000400000004000000000');");

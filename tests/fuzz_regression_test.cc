@@ -79,7 +79,8 @@ TEST_P(FuzzRegression, SeedsRegressionInputsAndMutationsEndCleanly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllTargets, FuzzRegression,
-                         ::testing::Values("colmap_binary", "colmap_text", "scans", "folder_format"));
+                         ::testing::Values("colmap_binary", "colmap_text", "scans", "folder_format", "ros_messages",
+                                           "chunk_plan", "chunk_report"));
 
 }  // namespace
 }  // namespace lvba

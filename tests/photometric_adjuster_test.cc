@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "pipeline/lidar_stage.h"
 #include "pipeline/visual_stage.h"
@@ -83,6 +84,69 @@ TEST(PhotometricBundleAdjuster, CountsBlocksExactlyAndHoldsConstantBlocks) {
   incomplete.frames = nullptr;
   EXPECT_THROW(PhotometricBundleAdjuster(options, incomplete).Solve(&rec), std::invalid_argument);
   EXPECT_EQ(rec.GetImage(1).cam_from_world.translation, solved.GetImage(1).cam_from_world.translation);
+}
+
+// The images of `keep` with the points seen only by them: a model whose image ids do not run
+// 0..n-1, as a COLMAP model or a subset of frames has them.
+Reconstruction SubsetOf(const Reconstruction& rec, const std::set<image_t>& keep) {
+  Reconstruction out;
+  for (const auto& [id, camera] : rec.Cameras()) out.AddCamera(camera);
+  std::set<point3D_t> points;
+  for (const auto& [pid, point] : rec.Points3D()) {
+    bool inside = true;
+    for (const TrackElement& el : point.track) inside = inside && keep.count(el.image_id) > 0;
+    if (inside) points.insert(pid);
+  }
+  for (image_t id : keep) {
+    Image image = rec.GetImage(id);
+    for (Point2D& p : image.points2D) {
+      if (p.HasPoint3D() && points.count(p.point3D_id) == 0) p.point3D_id = kInvalidPoint3DId;
+    }
+    out.AddImage(image);
+  }
+  for (point3D_t pid : points) out.InsertPoint3D(pid, rec.GetPoint3D(pid));
+  return out;
+}
+
+TEST(PhotometricBundleAdjuster, SolvesAModelWhoseImageIdsDoNotStartAtZero) {
+  const testing::VisualStreet street(4, 0.03, 0.3, 6);
+  const VisualBAOptions options = [] {
+    VisualBAOptions o;
+    o.pyramid_levels = 1;
+    return o;
+  }();
+  const VisualFrames frames = LoadVisualFrames(street.dataset, street.lidar, options);
+  const size_t n = street.dataset.camera_frames.size();
+  std::vector<Rigid3d> start(n);
+  std::vector<std::string> names(n);
+  for (size_t i = 0; i < n; ++i) {
+    start[i] = street.lidar.world_from_cam[i].Inverse();
+    names[i] = street.dataset.camera_frames[i].name;
+  }
+  const std::vector<ScenePoint> points = GenerateScenePoints(frames, start, 0, options);
+  const Reconstruction all =
+      ScenePointsToReconstruction(points, frames.cameras, start, std::vector<double>(n, 1.0), names);
+  // Images 3..5 only: three images, ids up to 5 (arrays sized by the image count overflowed).
+  Reconstruction rec = SubsetOf(all, {3, 4, 5});
+  ASSERT_EQ(rec.Images().size(), 3u);
+  ASSERT_GT(rec.Points3D().size(), 20u);
+  VisualBAConfig config;
+  config.images = {3, 4, 5};
+  config.constant_poses = {3};
+  config.frames = &frames;
+  config.level = 0;
+  config.priors = start;
+  const Reconstruction before = rec;
+  const AdjusterReport report = PhotometricBundleAdjuster(options, config).Solve(&rec);
+  ASSERT_EQ(report.blocks_per_image.size(), 6u);
+  for (image_t i : {image_t(0), image_t(1), image_t(2)}) EXPECT_EQ(report.blocks_per_image[i], 0u) << i;
+  for (image_t i : {image_t(3), image_t(4), image_t(5)}) EXPECT_GT(report.blocks_per_image[i], 0u) << i;
+  EXPECT_LT(report.final_cost, report.initial_cost);
+  EXPECT_EQ(rec.GetImage(3).cam_from_world.translation, before.GetImage(3).cam_from_world.translation);
+  for (image_t i : {image_t(4), image_t(5)}) {
+    EXPECT_GT(TranslationDifference(rec.GetImage(i).cam_from_world, before.GetImage(i).cam_from_world), 1e-6) << i;
+    EXPECT_LT(TranslationDifference(rec.GetImage(i).cam_from_world, before.GetImage(i).cam_from_world), 0.1) << i;
+  }
 }
 
 }  // namespace

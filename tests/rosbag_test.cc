@@ -14,6 +14,7 @@
 #include "geometry/timed_pose.h"
 #include "image/image_io.h"
 #include "lidar/scan_io.h"
+#include "support/read_file.h"
 #include "support/run_command.h"
 #include "support/simulated_dataset.h"
 #include "support/temp_dir.h"
@@ -204,6 +205,38 @@ void ExpectLoadError(const std::string& bag, const DatasetLoadOptions& load, con
     const std::string m = e.what();
     EXPECT_EQ(m.find('\n'), std::string::npos) << m;
     for (const std::string& p : parts) EXPECT_NE(m.find(p), std::string::npos) << "'" << p << "' not in: " << m;
+  }
+}
+
+// Runs that unpack the same bag into the same cache at once each end with a whole cache, and none
+// removes, as stale, the unpacking another has just put in place.
+TEST_F(RosbagTest, RunsUnpackingTheSameBagAtOnceAllSucceed) {
+  const std::string bag = WriteBag(*spinning_, "concurrent", "");
+  const std::string lvba = LVBA_BINARY;
+  for (int round = 0; round < 3; ++round) {
+    const std::string cache = *dir_ / ("concurrent_cache_" + std::to_string(round));
+    const std::string inspect = lvba + " inspect --dataset " + bag + " --rig " + bag + ".rig.yaml --no-keyframes --bag-cache " + cache;
+    std::string both;
+    for (const char* run : {"a", "b", "c"}) {
+      const std::string log = cache + "." + run;
+      both += "(" + inspect + " > " + log + ".log 2>&1; echo $? > " + log + ".rc) & ";
+    }
+    ASSERT_EQ(testing::RunCommand(both + "wait").exit_code, 0);
+    for (const char* run : {"a", "b", "c"}) {
+      const std::string log = cache + "." + run;
+      EXPECT_EQ(testing::ReadText(log + ".rc"), "0\n") << testing::ReadText(log + ".log");
+    }
+    size_t unpacked = 0;
+    for (const auto& e : fs::directory_iterator(cache)) {
+      const std::string name = e.path().filename().string();
+      EXPECT_EQ(name.find(".tmp-"), std::string::npos) << name;
+      unpacked += e.is_directory() ? 1 : 0;
+    }
+    EXPECT_EQ(unpacked, 1u);
+    // The cache in place is whole: a later run reads it.
+    const testing::CommandResult later = testing::RunCommand(inspect);
+    EXPECT_EQ(later.exit_code, 0) << later.output;
+    EXPECT_NE(later.output.find("camera frames: 12"), std::string::npos) << later.output;
   }
 }
 

@@ -1,16 +1,11 @@
 // Motion compensation of a spinning sweep: a sensor driving at 10 m/s past a wall measures it
 // smeared along the road; with the sweep's motion applied, the points land where the wall is.
-// On the real KITTI raw sample the compensated map is thinner than the raw one, which also pins
-// down the head's turning direction and the timing convention.
+// The same on the real KITTI raw sample is in kitti_lidar_ba_test.cc (label data: --quick runs
+// without the drive).
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-
-#include "dataset/dataset_loader.h"
 #include "lidar/sweep_deskew.h"
-#include "pipeline/lidar_stage.h"
-#include "support/data_dir.h"
 
 namespace lvba {
 namespace {
@@ -51,29 +46,6 @@ TEST(SweepDeskew, PutsAWallSeenWhileDrivingBackInPlace) {
   }
   EXPECT_GT(worst_raw, 0.4);     // half a sweep at 10 m/s
   EXPECT_LT(worst_fixed, 0.002);  // azimuth bins of 0.1 deg
-}
-
-TEST(SweepDeskew, KittiMapIsThinnerWithMotionCompensation) {
-  ASSERT_TRUE(std::filesystem::is_directory(testing::KittiRawDrive())) << "set LVBA_DATA_DIR";
-  DatasetLoadOptions load;
-  load.select_keyframes = false;
-  load.validate_images = false;
-  load.last_frame = 15;
-  Dataset d = LoadDataset(testing::KittiRawDrive(), load);
-  ASSERT_TRUE(d.lidar_frames[0].sweep.has_value());
-  // After LiDAR BA the scans agree as well as their own shape allows: what is left is each scan's
-  // smear (plus range noise), which compensation removes and compensation the wrong way round
-  // (head turning counter-clockwise) makes worse.
-  const LidarStageOptions o;
-  const double compensated = RunLidarStage(d, o).ba.final_thickness;
-  Dataset wrong_way = d;
-  for (LidarFrame& f : wrong_way.lidar_frames) f.sweep->clockwise = false;
-  const double wrong = RunLidarStage(wrong_way, o).ba.final_thickness;
-  for (LidarFrame& f : d.lidar_frames) f.sweep.reset();
-  const double raw = RunLidarStage(d, o).ba.final_thickness;
-  std::printf("plane thickness after LiDAR BA: compensated %.5f, raw %.5f, wrong way %.5f m\n", compensated, raw, wrong);
-  EXPECT_LT(compensated, raw);
-  EXPECT_LT(raw, wrong);
 }
 
 }  // namespace

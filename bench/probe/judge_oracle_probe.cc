@@ -26,6 +26,7 @@
 #include "dataset/frame_cache.h"
 #include "evaluation/evaluator.h"
 #include "evaluation/image_metrics.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 namespace {
@@ -168,10 +169,9 @@ int Main(int argc, char** argv) {
       maps.push_back(BuildRadianceMap(d, in.world_from_lidar, in.world_from_cam, in.exposures, colours, defaults.map));
     }
     std::vector<Rigid3d> searched = in.world_from_cam;
-#pragma omp parallel for schedule(dynamic, 1)
-    for (long k = 0; k < static_cast<long>(frames.size()); ++k) {
+    ParallelFor(static_cast<long>(frames.size()), [&](long k) {
       searched[frames[k]] = SearchPose(d, in, frames[k], maps[half[frames[k]]], s);
-    }
+    });
     in.world_from_cam = searched;
     std::vector<double> moved_cm, turned_deg;
     for (size_t i : frames) {

@@ -29,6 +29,7 @@
 #include "simulator/simulator.h"
 #include "util/error.h"
 #include "util/progress.h"
+#include "util/termination.h"
 #include "util/text_lines.h"
 
 namespace lvba {
@@ -302,6 +303,8 @@ void AddLidarBA(CLI::App* app) {
 }  // namespace
 
 int RunCommandLine(int argc, char** argv) {
+  // A SIGTERM or Ctrl-C removes the outputs being built instead of leaving them half-written.
+  InstallTerminationCleanup();
   CLI::App app{
       "lvba: LiDAR-Visual Bundle Adjustment (Li et al. 2024). Turns LiDAR scans, images and rough "
       "poses into refined camera poses, exposures, a COLMAP model and a coloured map."};
@@ -329,6 +332,10 @@ int RunCommandLine(int argc, char** argv) {
     std::cerr << "lvba: error: " << e.what() << "\n";
     return 2;
   } catch (const Error& e) {
+    std::cerr << "lvba: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // The standard library's file errors name their paths: a user's problem, not ours.
     std::cerr << "lvba: error: " << e.what() << "\n";
     return 1;
   } catch (const std::exception& e) {

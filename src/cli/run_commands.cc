@@ -103,48 +103,54 @@ RunOptions OptionsFrom(const RunSwitches& s) {
   return o;
 }
 
-std::string Cell(const std::optional<EvaluationResult>& r, const char* what) {
-  if (!r) return "-";
+// The rows of the run's summary table. An enum, not a string key: a switch over it covers every
+// row (the compiler says which is missing), so no cell can be left unformatted.
+enum class TableRow { kPsnr, kSsim, kCoverage, kCameraCm, kCameraAlignedCm, kCameraDeg, kExposurePercent };
+
+std::string Fixed(double value, int digits) {
   char text[32];
-  const std::string w = what;
-  if (w == "psnr") std::snprintf(text, sizeof(text), "%.2f", r->psnr);
-  if (w == "ssim") std::snprintf(text, sizeof(text), "%.4f", r->ssim);
-  if (w == "coverage") std::snprintf(text, sizeof(text), "%.3f", r->coverage);
-  if (w == "t") {
-    if (!r->pose_errors) return "-";
-    std::snprintf(text, sizeof(text), "%.2f", 100 * r->pose_errors->translation_raw.median);
-  }
-  if (w == "ta") {
-    if (!r->pose_errors) return "-";
-    std::snprintf(text, sizeof(text), "%.2f", 100 * r->pose_errors->translation_aligned.median);
-  }
-  if (w == "r") {
-    if (!r->pose_errors) return "-";
-    std::snprintf(text, sizeof(text), "%.3f", r->pose_errors->rotation_raw_deg.median);
-  }
-  if (w == "eps") {
-    if (!r->exposure_errors) return "-";
-    std::snprintf(text, sizeof(text), "%.2f", 100 * r->exposure_errors->median);
-  }
+  std::snprintf(text, sizeof(text), "%.*f", digits, value);
   return text;
+}
+
+std::string Cell(const std::optional<EvaluationResult>& r, TableRow row) {
+  if (!r) return "-";
+  const auto& pose = r->pose_errors;
+  switch (row) {
+    case TableRow::kPsnr:
+      return Fixed(r->psnr, 2);
+    case TableRow::kSsim:
+      return Fixed(r->ssim, 4);
+    case TableRow::kCoverage:
+      return Fixed(r->coverage, 3);
+    case TableRow::kCameraCm:
+      return pose ? Fixed(100 * pose->translation_raw.median, 2) : "-";
+    case TableRow::kCameraAlignedCm:
+      return pose ? Fixed(100 * pose->translation_aligned.median, 2) : "-";
+    case TableRow::kCameraDeg:
+      return pose ? Fixed(pose->rotation_raw_deg.median, 3) : "-";
+    case TableRow::kExposurePercent:
+      return r->exposure_errors ? Fixed(100 * r->exposure_errors->median, 2) : "-";
+  }
+  return "-";
 }
 
 void PrintTable(const RunResult& r) {
   std::printf("\n%-34s %12s %15s %15s %12s\n", "", "input", "after LiDAR BA", "after patch BA", "final");
   const struct {
     const char* label;
-    const char* key;
-  } rows[] = {{"PSNR (dB)", "psnr"},
-              {"SSIM", "ssim"},
-              {"coverage", "coverage"},
-              {"camera error, median (cm)", "t"},
-              {"  after rigid alignment (cm)", "ta"},
-              {"camera error, median (deg)", "r"},
-              {"exposure error, median (%)", "eps"}};
+    TableRow row;
+  } rows[] = {{"PSNR (dB)", TableRow::kPsnr},
+              {"SSIM", TableRow::kSsim},
+              {"coverage", TableRow::kCoverage},
+              {"camera error, median (cm)", TableRow::kCameraCm},
+              {"  after rigid alignment (cm)", TableRow::kCameraAlignedCm},
+              {"camera error, median (deg)", TableRow::kCameraDeg},
+              {"exposure error, median (%)", TableRow::kExposurePercent}};
   for (const auto& row : rows) {
-    std::printf("%-34s %12s %15s %15s %12s\n", row.label, Cell(r.initial, row.key).c_str(),
-                Cell(r.after_lidar_ba, row.key).c_str(), Cell(r.before_map_alignment, row.key).c_str(),
-                Cell(r.final, row.key).c_str());
+    std::printf("%-34s %12s %15s %15s %12s\n", row.label, Cell(r.initial, row.row).c_str(),
+                Cell(r.after_lidar_ba, row.row).c_str(), Cell(r.before_map_alignment, row.row).c_str(),
+                Cell(r.final, row.row).c_str());
   }
   std::printf("\n");
 }

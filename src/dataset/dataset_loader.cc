@@ -15,6 +15,7 @@
 #include "util/error.h"
 #include "util/nearest_in_time.h"
 #include "util/text_lines.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 namespace {
@@ -35,15 +36,14 @@ void ValidateImages(Dataset* dataset) {
   std::vector<ImageReadInfo> infos(n);
   std::vector<int> widths(n, 0), heights(n, 0);
   std::vector<std::exception_ptr> errors(n);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long i = 0; i < static_cast<long>(n); ++i) {
+  ParallelFor(static_cast<long>(n), [&](long i) {
     try {
       const ImageRgb8 image = ReadImageRgb8(dataset->camera_frames[i].image_path, &infos[i]);
       widths[i] = image.width, heights[i] = image.height;
     } catch (...) {
       errors[i] = std::current_exception();
     }
-  }
+  });
   ImageReadInfo first;
   std::string first_path;
   for (size_t i = 0; i < n; ++i) {

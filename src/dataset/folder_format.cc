@@ -16,6 +16,7 @@
 #include "util/file_list.h"
 #include "util/nearest_name.h"
 #include "util/text_lines.h"
+#include "util/readable_file.h"
 
 namespace lvba {
 namespace {
@@ -86,7 +87,7 @@ void LinkInto(const std::string& source, const std::string& destination) {
 }
 
 YAML::Node LoadRigYaml(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw IoError(path + ": rig file not found");
+  RequireReadableFile(path, "the rig file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

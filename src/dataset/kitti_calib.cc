@@ -11,27 +11,33 @@ KittiCalibFile::KittiCalibFile(std::string path) : path_(std::move(path)) {
   while (reader.NextDataLine(&line)) {
     const size_t colon = line.find(':');
     if (colon == std::string::npos) reader.Fail("expected 'key: values'");
-    std::vector<double> numbers;
+    Entry entry{reader.line_number(), {}, ""};
     for (const std::string& field : SplitFields(line.substr(colon + 1))) {
       double v;
       if (!ParseDouble(field, &v)) {
-        numbers.clear();  // non-numeric entries (calib_time) are kept empty
+        entry.numbers.clear();  // non-numeric entries (calib_time) are kept empty
+        entry.bad_field = field;
         break;
       }
-      numbers.push_back(v);
+      entry.numbers.push_back(v);
     }
-    values_[Trim(line.substr(0, colon))] = {reader.line_number(), numbers};
+    values_[Trim(line.substr(0, colon))] = entry;
   }
 }
 
 std::vector<double> KittiCalibFile::Get(const std::string& key, size_t count) const {
   auto it = values_.find(key);
   if (it == values_.end()) throw FormatError(path_ + ": missing key '" + key + "'");
-  if (it->second.second.size() != count) {
-    throw FormatError(WhereInFile(path_, it->second.first, "'" + key + "' needs " + std::to_string(count) +
-                                                               " numbers, found " + std::to_string(it->second.second.size())));
+  const Entry& e = it->second;
+  if (!e.bad_field.empty()) {
+    throw FormatError(WhereInFile(path_, e.line, "'" + key + "' needs " + std::to_string(count) + " finite numbers, found '" +
+                                                     e.bad_field + "'"));
   }
-  return it->second.second;
+  if (e.numbers.size() != count) {
+    throw FormatError(WhereInFile(path_, e.line, "'" + key + "' needs " + std::to_string(count) + " numbers, found " +
+                                                     std::to_string(e.numbers.size())));
+  }
+  return e.numbers;
 }
 
 Rigid3d KittiCalibFile::RigidFromRT(const std::string& r_key, const std::string& t_key) const {

@@ -22,7 +22,12 @@ class KittiCalibFile {
 
  private:
   std::string path_;
-  std::map<std::string, std::pair<long, std::vector<double>>> values_;  // key -> (line, numbers)
+  struct Entry {
+    long line = 0;
+    std::vector<double> numbers;  // empty when a field is not a finite number
+    std::string bad_field;        // the first such field ("09-Jan-2012" of calib_time, a "nan")
+  };
+  std::map<std::string, Entry> values_;
 };
 
 // The rectified-camera projection P = K [I | b] split into K (fx, fy, cx, cy) and the offset b of

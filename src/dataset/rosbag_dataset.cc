@@ -1,7 +1,11 @@
 #include "dataset/rosbag_dataset.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <deque>
 #include <filesystem>
@@ -30,6 +34,7 @@
 #include "util/error.h"
 #include "util/hash.h"
 #include "util/progress.h"
+#include "util/readable_file.h"
 
 namespace lvba {
 namespace {
@@ -45,7 +50,7 @@ const std::set<std::string> kImageTypes = {"sensor_msgs/Image", "sensor_msgs/Com
 const std::set<std::string> kPoseTypes = {"nav_msgs/Odometry", "geometry_msgs/PoseStamped"};
 
 void OpenBag(const std::string& path, rosbag::Bag* bag) {
-  if (!fs::is_regular_file(path)) throw IoError(path + ": bag file not found");
+  RequireReadableFile(path, "the bag");
   try {
     bag->open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagUnindexedException&) {
@@ -559,6 +564,31 @@ std::vector<BagTopic> ListBagTopics(const std::string& bag_path) {
   return list;
 }
 
+namespace {
+
+// An exclusive flock(2) on `path` (created if missing) for the object's lifetime. The lock file
+// itself stays: removing it would let two runs lock two different files of the same name.
+class CacheLock {
+ public:
+  explicit CacheLock(const std::string& path) : fd_(::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)) {
+    if (fd_ < 0) throw IoError(path + ": cannot create the bag cache's lock file (" + std::strerror(errno) + ")");
+    while (::flock(fd_, LOCK_EX) != 0) {
+      if (errno == EINTR) continue;
+      const std::string reason = std::strerror(errno);
+      ::close(fd_);
+      throw IoError(path + ": cannot lock the bag cache (" + reason + ")");
+    }
+  }
+  ~CacheLock() { ::close(fd_); }
+  CacheLock(const CacheLock&) = delete;
+  CacheLock& operator=(const CacheLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+}  // namespace
+
 Dataset ReadRosbag(const std::string& bag_path, const DatasetLoadOptions& options) {
   const RosbagOptions& ros = options.rosbag;
   const std::string rig_path = ros.rig_path.empty() ? (fs::path(bag_path).parent_path() / "rig.yaml").string() : ros.rig_path;
@@ -622,19 +652,24 @@ Dataset ReadRosbag(const std::string& bag_path, const DatasetLoadOptions& option
     fs::remove(cache_root, ec);  // only when empty: nothing of a failed run stays behind
     throw;
   }
-  // Another run may have unpacked the same frames meanwhile: use theirs. Otherwise `dir` holds at
-  // most a stale unpacking (it failed ReadIndex above) and is replaced.
-  Dataset theirs = dataset;
-  theirs.warnings.clear();
-  if (ReadIndex(dir, key.str(), &theirs)) {
-    fs::remove_all(temp, ec);
-    return theirs;
-  }
-  fs::remove_all(dir, ec);
-  fs::rename(temp, dir, ec);
-  if (ec) {
-    fs::remove_all(temp, ec);
-    throw IoError(dir + ": cannot move the unpacked bag frames into place (" + ec.message() + ")");
+  {
+    // Another run may have unpacked the same frames meanwhile: use theirs. Otherwise `dir` holds at
+    // most a stale unpacking (it failed ReadIndex above) and is replaced. The check and the swap
+    // hold a lock: without it a run could remove, as stale, a cache another run had just renamed
+    // into place (and was reading from).
+    const CacheLock lock(dir + ".lock");
+    Dataset theirs = dataset;
+    theirs.warnings.clear();
+    if (ReadIndex(dir, key.str(), &theirs)) {
+      fs::remove_all(temp, ec);
+      return theirs;
+    }
+    fs::remove_all(dir, ec);
+    fs::rename(temp, dir, ec);
+    if (ec) {
+      fs::remove_all(temp, ec);
+      throw IoError(dir + ": cannot move the unpacked bag frames into place (" + ec.message() + ")");
+    }
   }
   // The frames now live in `dir`.
   for (LidarFrame& f : dataset.lidar_frames) f.scan_path = dir + "/scans/" + fs::path(f.scan_path).filename().string();

@@ -17,6 +17,7 @@
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/progress.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 namespace {
@@ -203,8 +204,7 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
   result.images.resize(frames.size());
   if (!options.dump_dir.empty()) std::filesystem::create_directories(options.dump_dir);
   Progress progress("eval: render and compare", frames.size());
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long k = 0; k < static_cast<long>(frames.size()); ++k) {
+  ParallelFor(static_cast<long>(frames.size()), [&](long k) {
     const size_t i = frames[k];
     const std::shared_ptr<const ImageRgb8> raw_image = ReadCameraImage(d, i);
     const ImageRgb8& raw = *raw_image;
@@ -221,7 +221,7 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
       WriteComparisonPng(options.dump_dir, e.name, rendered, raw);
     }
     progress.Tick();
-  }
+  });
   result.render_seconds = Seconds(start);
   MeanOf(result.images, -1, &result.psnr, &result.ssim, &result.coverage);
   if (d.rig.cameras.size() > 1) {

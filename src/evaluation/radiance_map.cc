@@ -7,6 +7,7 @@
 #include "geometry/voxel_key.h"
 #include "dataset/frame_cache.h"
 #include "util/progress.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 namespace {
@@ -37,8 +38,7 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
   const int n = static_cast<int>(dataset.lidar_frames.size());
   std::vector<std::vector<ColouredPoint>> per_scan(n);
   Progress progress("eval: colourise scans", n);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int s = 0; s < n; ++s) {
+  ParallelFor(n, [&](int s) {
     // The nearest shot's images (one per rig camera); a point takes its colour from the first
     // camera, in rig order, whose image it falls in.
     const std::vector<size_t>& shot = shots[s];
@@ -71,7 +71,7 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
       out.push_back({key, static_cast<int>(VoxelKeyHash()(key) % kShards), world, rgb.cast<double>() / exposures[c]});
     }
     progress.Tick();
-  }
+  });
   // Merge in scan order so sums, and so the map, do not depend on the thread schedule. The voxels
   // are split into shards by key, one hash map each, merged in parallel: every voxel still sums its
   // points in scan order, and the shards' voxels are sorted together after.
@@ -80,8 +80,7 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
     int count = 0;
   };
   std::vector<std::vector<std::pair<VoxelKey, Accumulator>>> shards(kShards);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int shard = 0; shard < kShards; ++shard) {
+  ParallelFor(kShards, [&](int shard) {
     std::unordered_map<VoxelKey, Accumulator, VoxelKeyHash> voxels;
     for (const auto& points : per_scan) {
       for (const ColouredPoint& p : points) {
@@ -93,7 +92,7 @@ RadianceMap BuildRadianceMap(const Dataset& dataset, const std::vector<Rigid3d>&
       }
     }
     shards[shard].assign(voxels.begin(), voxels.end());
-  }
+  });
   std::vector<std::pair<VoxelKey, Accumulator>> sorted;
   for (const auto& shard : shards) sorted.insert(sorted.end(), shard.begin(), shard.end());
   std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });

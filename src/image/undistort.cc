@@ -1,4 +1,5 @@
 #include "image/undistort.h"
+#include "util/parallel_for.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,8 +17,7 @@ Camera PinholeOf(const Camera& distorted) {
 ImageRgb8 UndistortImage(const ImageRgb8& image, const Camera& distorted, const Camera& pinhole) {
   ImageRgb8 out(static_cast<int>(pinhole.width), static_cast<int>(pinhole.height));
   std::fill(out.data.begin(), out.data.end(), 0);
-#pragma omp parallel for schedule(dynamic, 8)
-  for (int y = 0; y < out.height; ++y) {
+  ParallelFor(out.height, [&](int y) {
     for (int x = 0; x < out.width; ++x) {
       const Eigen::Vector3d ray = pinhole.CamFromImg(Eigen::Vector2d(x + 0.5, y + 0.5));
       const Eigen::Vector2d source = distorted.ImgFromCam(ray);
@@ -26,7 +26,7 @@ ImageRgb8 UndistortImage(const ImageRgb8& image, const Camera& distorted, const 
       uint8_t* px = out.At(x, y);
       for (int c = 0; c < 3; ++c) px[c] = ToByte(rgb[c]);
     }
-  }
+  }, 8);
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/progress.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 
@@ -65,8 +66,7 @@ std::vector<Eigen::Vector3d> PcaNormals(const std::vector<MapPoint>& points, con
   for (size_t k = 0; k < points.size(); ++k) grid[VoxelKeyOf(points[k].xyz, o.normal_radius)].push_back(uint32_t(k));
   std::vector<Eigen::Vector3d> normals(points.size(), Eigen::Vector3d::Zero());
   const double r2 = o.normal_radius * o.normal_radius;
-#pragma omp parallel for schedule(dynamic, 1024)
-  for (long k = 0; k < static_cast<long>(points.size()); ++k) {
+  ParallelFor(static_cast<long>(points.size()), [&](long k) {
     const Eigen::Vector3d& p = points[k].xyz;
     const VoxelKey c = VoxelKeyOf(p, o.normal_radius);
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -83,14 +83,14 @@ std::vector<Eigen::Vector3d> PcaNormals(const std::vector<MapPoint>& points, con
             mean += q, outer += q * q.transpose(), ++n;
           }
         }
-    if (n < o.min_neighbours) continue;
+    if (n < o.min_neighbours) return;
     mean /= n;
     const Eigen::Matrix3d cov = outer / n - mean * mean.transpose();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
     Eigen::Vector3d normal = eig.eigenvectors().col(0);
     if (normal.dot(points[k].sensor - p) < 0) normal = -normal;
     normals[k] = normal;
-  }
+  }, 1024);
   return normals;
 }
 

@@ -5,6 +5,7 @@
 #include "util/error.h"
 #include "util/progress.h"
 #include "visual/rig_shots.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 
@@ -19,8 +20,7 @@ MapAlignmentResult RunMapAlignment(const Dataset& dataset, const std::vector<Rig
   std::vector<std::vector<Eigen::Vector3f>> scans(m);
   {
     Progress progress("alignment: read images and scans", n + m);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (long i = 0; i < static_cast<long>(n + m); ++i) {
+    ParallelFor(static_cast<long>(n + m), [&](long i) {
       if (i < static_cast<long>(n)) {
         images[i] = ReadCameraImage(dataset, i);
       } else {
@@ -31,7 +31,7 @@ MapAlignmentResult RunMapAlignment(const Dataset& dataset, const std::vector<Rig
         }
       }
       progress.Tick();
-    }
+    });
   }
   MapAlignmentInput input;
   input.exposures = exposures;

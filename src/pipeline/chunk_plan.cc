@@ -11,6 +11,7 @@
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/text_lines.h"
+#include "util/readable_file.h"
 
 namespace lvba {
 
@@ -106,6 +107,7 @@ void WriteChunkPlan(const std::string& dir, const ChunkPlan& plan) {
 
 ChunkPlan ReadChunkPlan(const std::string& dir) {
   const std::string path = dir + "/plan.json";
+  RequireReadableFile(path, "the chunk plan (written by lvba chunk-plan)");
   std::ifstream file(path);
   if (!file) throw IoError(path + ": chunk plan not found (written by lvba chunk-plan)");
   ChunkPlan plan;

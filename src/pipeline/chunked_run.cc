@@ -37,31 +37,6 @@ std::string LastLines(const std::string& path, size_t count) {
   return text;
 }
 
-// Counts and degraded reasons of the chunk runs, summed into the merged result.
-void AddChunkReport(const std::string& run_dir, size_t k, RunResult* result) {
-  std::ifstream file(run_dir + "/report.json");
-  if (!file) return;
-  const nlohmann::json j = nlohmann::json::parse(file, nullptr, false);
-  if (j.is_discarded()) return;
-  const nlohmann::json& c = j.value("counts", nlohmann::json::object());
-  result->plane_voxels += c.value("plane_voxels", size_t(0));
-  result->plane_points += c.value("plane_points", size_t(0));
-  // The fraction of the smallest chunk: the one closest to "unstructured".
-  const double fraction = c.value("plane_point_fraction", 0.0);
-  result->plane_point_fraction = k == 0 ? fraction : std::min(result->plane_point_fraction, fraction);
-  result->local_points += c.value("scene_points", size_t(0));
-  result->global_points += c.value("global_scene_points", size_t(0));
-  result->residual_blocks += c.value("residual_blocks", size_t(0));
-  result->lidar_lm_iterations += c.value("lidar_lm_iterations", 0);
-  result->visual_lm_iterations += c.value("visual_lm_iterations", 0);
-  for (const auto& reason : j.value("degraded", nlohmann::json::array())) {
-    result->degraded.push_back("chunk " + std::to_string(k) + ": " + reason.get<std::string>());
-  }
-  for (const auto& w : j.value("warnings", nlohmann::json::array())) {
-    result->warnings.push_back("chunk " + std::to_string(k) + ": " + w.get<std::string>());
-  }
-}
-
 // What a chunk's result depends on besides its options: every frame of the dataset (files with
 // their size and time, poses) and the rig. A changed input invalidates every kept chunk.
 std::string DatasetListing(const Dataset& d) {
@@ -203,15 +178,55 @@ void MergeAndWrite(const Dataset& d, const RunOptions& options, const ChunkPlan&
   WriteHtmlReport(out->path() + "/report.html", *result, d.root + " (" + d.format + ", " +
                   std::to_string(plan.chunks.size()) + " chunks)", {});
   log->WriteTo(out->path() + "/lvba.log");
+  // OUT is committed before the chunk runs move into it: were they moved first, a failed or killed
+  // commit would remove them with the temporary folder, and a resume would start from nothing.
+  // A kill between the two renames leaves a complete OUT and the chunks beside it, still resumable.
+  out->Commit();
   if (!chunks_dir.empty()) {
     std::error_code ec;
-    fs::rename(chunks_dir, out->path() + "/chunks", ec);
-    if (ec) throw IoError(chunks_dir + ": cannot move the chunk runs into " + out_dir + " (" + ec.message() + ")");
+    fs::rename(chunks_dir, out_dir + "/chunks", ec);
+    if (ec) {
+      log->Warn(chunks_dir + ": the chunk runs stay here, they could not move into " + out_dir + " (" + ec.message() + ")");
+    }
   }
-  out->Commit();
+}
+
+// The counts, degraded reasons and warnings of one chunk's report.json, added to `result`.
+void AddChunkCounts(const nlohmann::json& j, size_t k, RunResult* result) {
+  const nlohmann::json& c = j.value("counts", nlohmann::json::object());
+  result->plane_voxels += c.value("plane_voxels", size_t(0));
+  result->plane_points += c.value("plane_points", size_t(0));
+  // The fraction of the smallest chunk: the one closest to "unstructured".
+  const double fraction = c.value("plane_point_fraction", 0.0);
+  result->plane_point_fraction = k == 0 ? fraction : std::min(result->plane_point_fraction, fraction);
+  result->local_points += c.value("scene_points", size_t(0));
+  result->global_points += c.value("global_scene_points", size_t(0));
+  result->residual_blocks += c.value("residual_blocks", size_t(0));
+  result->lidar_lm_iterations += c.value("lidar_lm_iterations", 0);
+  result->visual_lm_iterations += c.value("visual_lm_iterations", 0);
+  for (const auto& reason : j.value("degraded", nlohmann::json::array())) {
+    result->degraded.push_back("chunk " + std::to_string(k) + ": " + reason.get<std::string>());
+  }
+  for (const auto& w : j.value("warnings", nlohmann::json::array())) {
+    result->warnings.push_back("chunk " + std::to_string(k) + ": " + w.get<std::string>());
+  }
 }
 
 }  // namespace
+
+void AddChunkReport(const std::string& run_dir, size_t k, RunResult* result) {
+  const std::string path = run_dir + "/report.json";
+  std::ifstream file(path);
+  if (!file) return;
+  const nlohmann::json j = nlohmann::json::parse(file, nullptr, false);
+  if (j.is_discarded()) throw FormatError(path + ": not valid JSON (the chunk's report was damaged after its run)");
+  try {
+    AddChunkCounts(j, k, result);
+  } catch (const nlohmann::json::exception& e) {
+    // A field of the wrong type: the report was edited or damaged after its run.
+    throw FormatError(path + ": " + e.what());
+  }
+}
 
 std::string ChunkedRunOptions::Check() const {
   const std::string p = plan.Check();
@@ -289,9 +304,9 @@ RunResult RunChunkedPipeline(const Dataset& d, const RunOptions& options, const 
         commands, chunked.jobs,
         [](size_t i, int code, void* p) {
           const Done& d = *static_cast<Done*>(p);
-          d.progress->Tick();
           const size_t k = (*d.to_run)[i];
           if (code == 0 || code == kExitDegraded) MarkChunkDone((*d.run_dirs)[k], (*d.keys)[k]);
+          d.progress->Tick();  // after the marker: a chunk shown done is one a resume keeps
         },
         &done);
   }

@@ -10,7 +10,7 @@
 // run_NNN.done (written last: the chunk's key, a hash of the dataset's listing, the chunk's frames
 // and every option its run gets). A run that is killed leaves them there, and the next
 // `lvba run --chunk` into the same OUT keeps every chunk whose marker matches its key and runs
-// only the rest; the merged outputs then move OUT.chunks/ into OUT/chunks/.
+// only the rest; once the merged OUT is committed, OUT.chunks/ moves into OUT/chunks/.
 // The same steps run on other engines: `lvba chunk-plan`, one `lvba run --images` per chunk
 // (GNU parallel, a Slurm array: scripts/chunks_parallel.sh, scripts/slurm/), `lvba merge-chunks`.
 
@@ -46,5 +46,10 @@ RunResult RunChunkedPipeline(const Dataset& dataset, const RunOptions& options, 
 RunResult MergeChunkRuns(const Dataset& dataset, const RunOptions& options, const std::string& plan_dir,
                          const std::vector<std::string>& run_dirs, const std::string& out_dir,
                          const std::string& inputs_json = "{}", bool overwrite = false);
+
+// Adds chunk `chunk`'s counts, degraded reasons and warnings (its run_dir/report.json) to `result`.
+// A missing report adds nothing; one that is not JSON, or has a field of the wrong type, throws
+// FormatError naming it.
+void AddChunkReport(const std::string& run_dir, size_t chunk, RunResult* result);
 
 }  // namespace lvba

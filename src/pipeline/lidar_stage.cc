@@ -4,6 +4,7 @@
 #include "dataset/frame_cache.h"
 #include "util/error.h"
 #include "util/progress.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 
@@ -24,8 +25,7 @@ LidarStageResult RunLidarStage(const Dataset& dataset, const LidarStageOptions& 
   std::vector<size_t> counts(m, 0), dropped(m, 0);
   {
     Progress progress("lidar: read scans", m);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (long j = 0; j < static_cast<long>(m); ++j) {
+    ParallelFor(static_cast<long>(m), [&](long j) {
       const std::shared_ptr<const ScanReadResult> scan = ReadLidarScan(dataset, j);
       const ScanReadResult& read = *scan;
       std::vector<Eigen::Vector3d> kept;
@@ -38,7 +38,7 @@ LidarStageResult RunLidarStage(const Dataset& dataset, const LidarStageOptions& 
       dropped[j] = read.num_non_finite_dropped;
       scans[j] = options.ba.downsample > 0 ? DownsampleVoxelGrid(kept, options.ba.downsample) : kept;
       progress.Tick();
-    }
+    });
   }
   for (size_t j = 0; j < m; ++j) {
     result.scan_points += counts[j];

@@ -9,6 +9,7 @@
 
 #include "util/error.h"
 #include "util/nearest_name.h"
+#include "util/readable_file.h"
 
 namespace lvba {
 
@@ -226,6 +227,7 @@ std::string NearestConfigKey(const std::string& key) {
 }
 
 void ApplyConfigFile(const std::string& path, RunOptions* options) {
+  RequireReadableFile(path, "the config file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

@@ -16,6 +16,7 @@
 #include "pipeline/trainer_outputs.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 
@@ -28,10 +29,9 @@ namespace {
 void ColourPoints3D(const Dataset& d, const std::vector<double>& exposures, Reconstruction* model) {
   const size_t n = d.camera_frames.size();
   std::vector<std::vector<std::pair<point3D_t, Eigen::Vector3f>>> seen(n);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long i = 0; i < static_cast<long>(n); ++i) {
+  ParallelFor(static_cast<long>(n), [&](long i) {
     const Image& image = model->GetImage(static_cast<image_t>(i + 1));
-    if (image.points2D.empty()) continue;
+    if (image.points2D.empty()) return;
     const std::shared_ptr<const ImageRgb8> rgb_image = ReadCameraImage(d, i);
     const ImageRgb8& rgb = *rgb_image;
     for (const Point2D& point : image.points2D) {
@@ -40,7 +40,7 @@ void ColourPoints3D(const Dataset& d, const std::vector<double>& exposures, Reco
         seen[i].emplace_back(point.point3D_id, c / static_cast<float>(exposures[i]));
       }
     }
-  }
+  });
   std::map<point3D_t, std::pair<Eigen::Vector3f, int>> sums;
   for (const auto& image : seen) {
     for (const auto& [pid, c] : image) {

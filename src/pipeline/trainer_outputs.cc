@@ -15,6 +15,7 @@
 #include "util/error.h"
 #include "util/nearest_in_time.h"
 #include "util/progress.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 
@@ -40,8 +41,7 @@ void WriteImages(const Dataset& d, const Reconstruction& model, const TrainerOut
   const bool link = !distorted && !o.normalize_exposure;
   Progress progress(link ? "outputs: link images" : "outputs: undistort images", d.camera_frames.size());
   fs::create_directories(fs::path(dir) / "images");
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long i = 0; i < static_cast<long>(d.camera_frames.size()); ++i) {
+  ParallelFor(static_cast<long>(d.camera_frames.size()), [&](long i) {
     const Image& image = model.GetImage(static_cast<image_t>(i + 1));
     const fs::path out = fs::path(dir) / "images" / image.name;
     if (!fs::is_directory(out.parent_path())) {
@@ -58,7 +58,7 @@ void WriteImages(const Dataset& d, const Reconstruction& model, const TrainerOut
       WriteImageFile(out.string(), pixels);
     }
     progress.Tick();
-  }
+  });
 }
 
 std::string DepthName(const std::string& image_name) {
@@ -70,8 +70,7 @@ void WriteDepths(const Dataset& d, const Reconstruction& model, const std::vecto
   const long scans = static_cast<long>(d.lidar_frames.size());
   Progress progress("outputs: depth images", d.camera_frames.size());
   fs::create_directories(fs::path(dir) / "depths");
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long i = 0; i < static_cast<long>(d.camera_frames.size()); ++i) {
+  ParallelFor(static_cast<long>(d.camera_frames.size()), [&](long i) {
     const Image& image = model.GetImage(static_cast<image_t>(i + 1));
     const Camera& camera = model.GetCamera(image.camera_id);
     const int w = static_cast<int>(camera.width), h = static_cast<int>(camera.height);
@@ -104,7 +103,7 @@ void WriteDepths(const Dataset& d, const Reconstruction& model, const std::vecto
     }
     WriteDepthPng16(out.string(), w, h, millimetres);
     progress.Tick();
-  }
+  });
 }
 
 // Every k-th voxel of the map, so that about `points` remain.

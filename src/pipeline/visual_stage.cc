@@ -5,6 +5,7 @@
 #include "util/error.h"
 #include "util/nearest_in_time.h"
 #include "util/progress.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 
@@ -33,12 +34,11 @@ VisualFrames LoadVisualFrames(const Dataset& dataset, const LidarStageResult& li
   frames.visibility = lidar.visibility.get();
   {
     Progress progress("visual: image pyramids", n);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (long i = 0; i < static_cast<long>(n); ++i) {
+    ParallelFor(static_cast<long>(n), [&](long i) {
       frames.pyramids[i] = ImagePyramid(*ReadCameraImage(dataset, i), options.pyramid_levels,
                                       options.image_blur_sigma);
       progress.Tick();
-    }
+    });
   }
   const std::vector<TimedPose> trajectory = LidarTrajectory(dataset, lidar.world_from_lidar);
   for (const CameraFrame& frame : dataset.camera_frames) {

@@ -14,6 +14,7 @@
 #include "util/atomic_directory.h"
 #include "util/error.h"
 #include "util/progress.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 namespace {
@@ -65,8 +66,7 @@ ImageRgb8 Render(const Scene& scene, const Camera& camera, const Rigid3d& world_
   const Eigen::Vector3d origin = world_from_cam.translation;
   const Eigen::Matrix3d rotation = world_from_cam.rotation.toRotationMatrix();
   const double offsets[4] = {0.125, 0.375, 0.625, 0.875};
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int y = 0; y < image.height; ++y) {
+  ParallelFor(image.height, [&](int y) {
     for (int x = 0; x < image.width; ++x) {
       Eigen::Vector3f sum = Eigen::Vector3f::Zero();
       for (double oy : offsets) {
@@ -83,7 +83,7 @@ ImageRgb8 Render(const Scene& scene, const Camera& camera, const Rigid3d& world_
         px[c] = ToByte(value);
       }
     }
-  }
+  }, 4);
   return image;
 }
 
@@ -93,16 +93,15 @@ Scan CastScan(const Scene& scene, const std::string& model, const Rigid3d& world
   const double sigma = LidarRangeNoise(model), max_range = LidarMaxRange(model);
   std::vector<LidarPoint> hits(beams.size());
   std::vector<char> valid(beams.size(), 0);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (long i = 0; i < static_cast<long>(beams.size()); ++i) {
+  ParallelFor(static_cast<long>(beams.size()), [&](long i) {
     RayHit hit;
-    if (!scene.Intersect(world_from_lidar.translation, rotation * beams[i], max_range, &hit) || hit.distance < 0.5) continue;
+    if (!scene.Intersect(world_from_lidar.translation, rotation * beams[i], max_range, &hit) || hit.distance < 0.5) return;
     const double range = hit.distance + sigma * Gaussian(seed, 2000 + frame, i);
     const Eigen::Vector3d p = beams[i] * range;
     const float intensity = 255.0f * (0.3f * hit.radiance[0] + 0.59f * hit.radiance[1] + 0.11f * hit.radiance[2]);
     hits[i] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), intensity};
     valid[i] = 1;
-  }
+  }, 256);
   Scan scan;
   for (size_t i = 0; i < beams.size(); ++i) {
     if (valid[i]) scan.push_back(hits[i]);

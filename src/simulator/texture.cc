@@ -1,4 +1,5 @@
 #include "simulator/texture.h"
+#include "util/parallel_for.h"
 
 #include <algorithm>
 #include <cmath>
@@ -89,12 +90,11 @@ Eigen::Vector3f Texel(TextureKind kind, int u, int v, int size, uint32_t seed) {
 
 Texture::Texture(TextureKind kind, uint32_t seed, int size, double texel_size)
     : size_(size), texel_size_(texel_size), texels_(size_t(size) * size) {
-#pragma omp parallel for schedule(static)
-  for (int v = 0; v < size; ++v) {
+  ParallelFor(size, [&](int v) {
     for (int u = 0; u < size; ++u) {
       texels_[size_t(v) * size + u] = Texel(kind, u, v, size, seed).cwiseMax(0.0f).cwiseMin(0.75f);
     }
-  }
+  });
 }
 
 Eigen::Vector3f Texture::Lookup(double s, double t) const {

@@ -2,12 +2,16 @@
 
 #include <filesystem>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <csignal>
-#include <unistd.h>
+#include <cstdio>
 
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/termination.h"
 
 namespace lvba {
 
@@ -16,16 +20,21 @@ namespace fs = std::filesystem;
 namespace {
 
 // Temporaries of runs that were killed (SIGKILL, power loss) are left beside the output; the next
-// run removes those whose process is gone. Names are "<final>.tmp-<pid>-<n>" (TemporarySibling).
+// run removes those whose process is gone. Names are "<final>[.old].tmp-<pid>-<n>" (TemporarySibling).
 void RemoveStaleTemporaries(const std::string& final_path) {
   const fs::path final_fs(final_path);
   const fs::path parent = fs::absolute(final_fs).parent_path();
-  const std::string prefix = final_fs.filename().string() + ".tmp-";
+  // The output being built, and an earlier output moved aside by a commit without RENAME_EXCHANGE.
+  const std::string prefixes[] = {final_fs.filename().string() + ".tmp-", final_fs.filename().string() + ".old.tmp-"};
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(parent, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string rest = name.substr(prefix.size());
+    const std::string* prefix = nullptr;
+    for (const std::string& p : prefixes) {
+      if (name.compare(0, p.size(), p) == 0) prefix = &p;
+    }
+    if (prefix == nullptr) continue;
+    const std::string rest = name.substr(prefix->size());
     const size_t dash = rest.find('-');
     long pid = 0;
     try {
@@ -49,30 +58,63 @@ AtomicDirectory::AtomicDirectory(std::string final_path, OutputFolderRules rules
   std::error_code ec;
   const fs::path parent = fs::absolute(final_path_).parent_path();
   fs::create_directories(parent, ec);
-  if (!ec) RemoveStaleTemporaries(final_path_);
-  if (!ec) fs::create_directory(temp_path_, ec);
   if (ec) throw IoError(final_path_ + ": cannot create the output folder (" + ec.message() + ")");
-  WriteOutputMarker(temp_path_, rules_.command);
+  lock_.emplace(final_path_);
+  // Checked again under the lock: a writer that finished meanwhile may have changed OUT.
+  CheckOutputFolder(final_path_, rules_);
+  RemoveStaleTemporaries(final_path_);
+  RegisterTemporary(temp_path_);
+  fs::create_directory(temp_path_, ec);
+  if (ec) {
+    UnregisterTemporary(temp_path_);
+    throw IoError(final_path_ + ": cannot create the output folder (" + ec.message() + ")");
+  }
+  try {
+    WriteOutputMarker(temp_path_, rules_.command);
+  } catch (...) {
+    RemoveTemporary();
+    throw;
+  }
 }
 
 AtomicDirectory::~AtomicDirectory() {
-  if (!committed_) {
-    std::error_code ec;
-    fs::remove_all(temp_path_, ec);
-  }
+  if (!committed_) RemoveTemporary();
+}
+
+void AtomicDirectory::RemoveTemporary() {
+  std::error_code ec;
+  fs::remove_all(temp_path_, ec);
+  UnregisterTemporary(temp_path_);
 }
 
 void AtomicDirectory::Commit() {
   CheckOutputFolder(final_path_, rules_);
-  std::error_code ec;
   std::string old;
-  if (fs::exists(final_path_)) {
-    old = TemporarySibling(final_path_ + ".old");
-    RenameOrThrow(final_path_, old);
+  {
+    const auto hold = HoldTemporaries();
+    if (fs::exists(fs::symlink_status(final_path_))) {
+      // temp and final swap places in one step; temp then names the earlier output.
+      if (::renameat2(AT_FDCWD, temp_path_.c_str(), AT_FDCWD, final_path_.c_str(), RENAME_EXCHANGE) == 0) {
+        old = temp_path_;
+      } else {
+        // A file system without RENAME_EXCHANGE: the earlier output moves aside first.
+        old = TemporarySibling(final_path_ + ".old");
+        RegisterTemporary(old);
+        RenameOrThrow(final_path_, old);
+        RenameOrThrow(temp_path_, final_path_);
+        UnregisterTemporary(temp_path_);
+      }
+    } else {
+      RenameOrThrow(temp_path_, final_path_);
+      UnregisterTemporary(temp_path_);
+    }
+    committed_ = true;
   }
-  RenameOrThrow(temp_path_, final_path_);
-  committed_ = true;
-  if (!old.empty()) fs::remove_all(old, ec);
+  if (!old.empty()) {
+    std::error_code ec;
+    fs::remove_all(old, ec);
+    UnregisterTemporary(old);
+  }
 }
 
 }  // namespace lvba

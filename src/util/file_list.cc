@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "util/error.h"
+#include "util/readable_file.h"
 
 namespace lvba {
 
@@ -14,7 +15,12 @@ std::vector<std::string> SortedFilesIn(const std::string& dir,
   std::vector<std::string> files;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string path = entry.path().string();
-    if (fs::is_regular_file(entry.path()) && accept(path)) files.push_back(path);
+    if (!accept(path)) continue;
+    // A folder, a broken link or a link loop under a data file's name is a damaged recording: said
+    // here, naming it, rather than skipped into a count mismatch that names only the folder.
+    const std::string why = WhyUnreadable(path);
+    if (!why.empty()) throw IoError(path + ": cannot read it (" + why + ")");
+    files.push_back(path);
   }
   std::sort(files.begin(), files.end());
   return files;

@@ -1,6 +1,7 @@
 #pragma once
 // Regular files (or links to them) directly in a folder whose names satisfy a predicate, sorted by
-// name. Throws IoError when the folder is missing.
+// name. Throws IoError when the folder is missing, or when an accepted name is not a readable file
+// (a folder, a broken link, a link loop, no read permission).
 
 #include <functional>
 #include <string>

@@ -6,10 +6,13 @@
 #include <cstring>
 
 #include "util/error.h"
+#include "util/readable_file.h"
 
 namespace lvba {
 
-TextLineReader::TextLineReader(std::string path) : path_(std::move(path)), stream_(path_) {
+TextLineReader::TextLineReader(std::string path) : path_(std::move(path)) {
+  RequireReadableFile(path_, "the file");
+  stream_.open(path_);
   if (!stream_) throw IoError(path_ + ": cannot open for reading (" + std::strerror(errno) + ")");
 }
 

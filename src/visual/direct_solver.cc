@@ -14,6 +14,7 @@
 
 #include "visual/photometric_cost.h"
 #include "visual/pose_manifold.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 namespace {
@@ -137,8 +138,7 @@ struct DirectProblem::Impl {
   bool Evaluate(double* total) {
     std::vector<double> group_cost(groups.size(), 0.0);
     std::vector<char> ok(groups.size(), 1);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (long g = 0; g < static_cast<long>(groups.size()); ++g) {
+    ParallelFor(static_cast<long>(groups.size()), [&](long g) {
       for (size_t id : groups[g].residuals) {
         double c;
         if (!BlockCost(residuals[id], &c)) {
@@ -147,7 +147,7 @@ struct DirectProblem::Impl {
         }
         group_cost[g] += c;
       }
-    }
+    });
     double sum = 0;
     for (size_t g = 0; g < groups.size(); ++g) {
       if (!ok[g]) return false;
@@ -184,8 +184,7 @@ struct DirectProblem::Impl {
 
   // H (lower triangle, as triplets), gradient and cost at the current values.
   bool Linearize() {
-#pragma omp parallel for schedule(dynamic, 1)
-    for (long g = 0; g < static_cast<long>(groups.size()); ++g) {
+    ParallelFor(static_cast<long>(groups.size()), [&](long g) {
       PairGroup& group = groups[g];
       group.jtj.setZero();
       group.jtr.setZero();
@@ -206,7 +205,7 @@ struct DirectProblem::Impl {
         group.jtr += rho[1] * jtr;
         group.cost += 0.5 * rho[0];
       }
-    }
+    });
     triplets.clear();
     gradient.setZero(size);
     cost = 0;

@@ -13,6 +13,7 @@
 #include "image/image_pyramid.h"
 #include "util/progress.h"
 #include "visual/pose_manifold.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 namespace {
@@ -131,8 +132,7 @@ MapColours ColourMap(const MapAlignmentInput& input, const VoxelGrid& grid, doub
   };
   const long scans = static_cast<long>(input.scans_world.size());
   std::vector<std::vector<Sample>> per_scan(scans);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long s = 0; s < scans; ++s) {
+  ParallelFor(scans, [&](long s) {
     const std::vector<Eigen::Vector3f>& scan = *input.scans_world[s];
     const std::vector<size_t>& shot = input.scan_images[s];
     std::vector<FloatImage> images;  // the shot's, blurred
@@ -150,7 +150,7 @@ MapColours ColourMap(const MapAlignmentInput& input, const VoxelGrid& grid, doub
         break;
       }
     }
-  }
+  });
   MapColours colours;
   colours.sum.assign(grid.centre.size(), Eigen::Vector3d::Zero());
   colours.count.assign(grid.centre.size(), 0);
@@ -164,8 +164,7 @@ MapColours ColourMap(const MapAlignmentInput& input, const VoxelGrid& grid, doub
     }
   }
   colours.own.resize(n);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long i = 0; i < static_cast<long>(n); ++i) {
+  ParallelFor(static_cast<long>(n), [&](long i) {
     std::vector<const Sample*>& samples = of_image[i];
     // Stable: equal voxels keep scan order, so each share sums in the same order as `sum`.
     std::stable_sort(samples.begin(), samples.end(), [](const Sample* a, const Sample* b) { return a->voxel < b->voxel; });
@@ -175,7 +174,7 @@ MapColours ColourMap(const MapAlignmentInput& input, const VoxelGrid& grid, doub
       own.back().sum += p->radiance;
       ++own.back().count;
     }
-  }
+  });
   return colours;
 }
 
@@ -548,8 +547,7 @@ MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std:
       return candidates;
     };
     std::vector<ShotOutcome> outcomes(groups.size());
-#pragma omp parallel for schedule(dynamic, 1)
-    for (long s = 0; s < static_cast<long>(groups.size()); ++s) {
+    ParallelFor(static_cast<long>(groups.size()), [&](long s) {
       const std::vector<size_t>& group = groups[s];
       std::vector<ShotMember> members;
       for (size_t i : group) {
@@ -559,7 +557,7 @@ MapAlignmentResult AlignToColouredMap(const MapAlignmentInput& input, const std:
       outcomes[s] = AlignShot(members, input, grid, colours, poses[group[0]], prior,
                               options.blur_sigmas[level], round_options);
       if (tick) progress.Tick();
-    }
+    });
     return outcomes;
   };
   std::optional<MapColours> ready_colours;

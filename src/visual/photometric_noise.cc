@@ -1,4 +1,5 @@
 #include "visual/photometric_noise.h"
+#include "util/parallel_for.h"
 
 #include <algorithm>
 #include <cmath>
@@ -35,12 +36,11 @@ PhotometricNoise EstimatePhotometricNoise(const std::vector<const PhotometricCos
                                           double fallback_sigma) {
   const long n = static_cast<long>(costs.size());
   std::vector<std::vector<double>> residuals(n);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (long b = 0; b < n; ++b) {
+  ParallelFor(n, [&](long b) {
     residuals[b].resize(costs[b]->num_residuals());
     // A block outside the exposure range has no residuals to measure.
     if (!costs[b]->Evaluate(parameters[b].data(), residuals[b].data(), nullptr)) residuals[b].clear();
-  }
+  }, 256);
   return NoiseOfResiduals(residuals, fallback_sigma);
 }
 

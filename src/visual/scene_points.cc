@@ -2,6 +2,7 @@
 
 #include "image/gaussian_blur.h"
 #include "visual/plane_support.h"
+#include "util/parallel_for.h"
 
 #include <algorithm>
 #include <cmath>
@@ -106,8 +107,7 @@ std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const st
   }
   const PlaneSupport support(*frames.plane_points, o.support_radius);
   std::vector<std::vector<ScenePoint>> per_frame(n);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int i = 0; i < n; ++i) {
+  ParallelFor(n, [&](int i) {
     const Camera& camera = frames.CameraOf(i);
     const FloatImage& image = frames.pyramids[i].Level(level);
     const int w = image.width, h = image.height;
@@ -227,7 +227,7 @@ std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const st
       sp.dog_score = entry.first;
       per_frame[i].push_back(sp);
     }
-  }
+  });
   // Visibility: local window, then global points from the visibility voxel map.
   std::vector<ScenePoint> points;
   for (auto& v : per_frame) points.insert(points.end(), v.begin(), v.end());
@@ -243,11 +243,10 @@ std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const st
     }
     for (const auto& [key, entry] : best) points[entry.second].global = true;
   }
-#pragma omp parallel for schedule(dynamic, 64)
-  for (long k = 0; k < static_cast<long>(points.size()); ++k) {
+  ParallelFor(static_cast<long>(points.size()), [&](long k) {
     ScenePoint& sp = points[k];
     ReferencePatch patch;
-    if (!MakeReferencePatch(sp, cam_from_world[sp.reference], frames, level, o.patch_size, &patch)) continue;
+    if (!MakeReferencePatch(sp, cam_from_world[sp.reference], frames, level, o.patch_size, &patch)) return;
     std::vector<uint32_t> candidates;
     const int ref_shot = static_cast<int>(frames.shots[sp.reference]);
     auto in_window = [&](uint32_t t) { return std::abs(int(frames.shots[t]) - ref_shot) <= o.window; };
@@ -272,7 +271,7 @@ std::vector<ScenePoint> GenerateScenePoints(const VisualFrames& frames, const st
       if (PatchNcc(patch, cam_from_world[sp.reference], cam_from_world[t], frames, t, level) <= o.alpha3) continue;
       sp.targets.push_back(t);
     }
-  }
+  }, 64);
   std::vector<ScenePoint> kept;
   for (ScenePoint& sp : points) {
     if (!sp.targets.empty()) kept.push_back(std::move(sp));

@@ -18,6 +18,7 @@
 #include "visual/pose_manifold.h"
 #include "visual/pose_prior.h"
 #include "visual/rig_shots.h"
+#include "util/parallel_for.h"
 
 namespace lvba {
 namespace {
@@ -171,20 +172,19 @@ void SetPointErrors(const std::vector<Pair>& pairs, const std::vector<Block>& bl
                     Reconstruction* rec) {
   std::vector<double> squares(blocks.size(), 0.0);
   std::vector<size_t> counts(blocks.size(), 0);
-#pragma omp parallel for schedule(dynamic, 64)
-  for (long b = 0; b < static_cast<long>(blocks.size()); ++b) {
+  ParallelFor(static_cast<long>(blocks.size()), [&](long b) {
     const Pair& p = pairs[b];
     std::unique_ptr<PhotometricCost> removed;
     const PhotometricCost* cost = blocks[b].cost;
     if (cost == nullptr) removed.reset(make_cost(p, sigma)), cost = removed.get();
     const double* parameters[] = {poses[p.ref].data(), poses[p.target].data(), &exposures[p.ref], &exposures[p.target]};
     std::vector<double> residuals(cost->num_residuals());
-    if (!cost->Evaluate(parameters, residuals.data(), nullptr)) continue;
+    if (!cost->Evaluate(parameters, residuals.data(), nullptr)) return;
     const double w = 1.0 / std::sqrt(1.0 / (exposures[p.ref] * exposures[p.ref]) +
                                       1.0 / (exposures[p.target] * exposures[p.target]));
     for (double r : residuals) squares[b] += (r / w) * (r / w);
     counts[b] = residuals.size();
-  }
+  }, 64);
   std::map<point3D_t, std::pair<double, size_t>> point_squares;
   for (size_t b = 0; b < blocks.size(); ++b) {
     auto& [sum, count] = point_squares[pairs[b].point];
@@ -213,7 +213,10 @@ AdjusterReport PhotometricBundleAdjuster::SolveWith(Reconstruction* rec) const {
   const int level = config_.level;
   const std::vector<Rigid3d>& priors = config_.priors;
   AdjusterReport report;
-  const size_t n = rec->Images().size();
+  // Per-image arrays are indexed by image id, which need not run 0..n-1 (a COLMAP model starts at
+  // 1, a subset of frames leaves gaps): sized by the largest id.
+  size_t n = 0;
+  for (const auto& [id, image] : rec->Images()) n = std::max<size_t>(n, size_t(id) + 1);
   std::vector<std::array<double, 7>> poses(n);
   std::vector<double> exposures(n);
   for (const auto& [id, image] : rec->Images()) {

@@ -60,7 +60,7 @@ struct AdjusterReport {
   double initial_cost = 0, final_cost = 0;
   int iterations = 0;
   size_t residual_blocks = 0, outlier_blocks = 0;
-  std::vector<size_t> blocks_per_image;  // indexed like the reconstruction's images, in id order
+  std::vector<size_t> blocks_per_image;  // indexed by image id (size: the largest id + 1)
   // Of D's tangent (rotation rad, translation m; pose_manifold.h) at the solution, when D was
   // estimated and the config asked for it: the data's evidence for the common correction.
   std::optional<Eigen::Matrix<double, 6, 6>> correction_covariance;

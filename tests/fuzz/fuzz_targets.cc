@@ -11,7 +11,10 @@
 
 #include "colmap_io/model_io.h"
 #include "dataset/folder_format.h"
+#include "dataset/ros_message_definition.h"
 #include "lidar/scan_io.h"
+#include "pipeline/chunk_plan.h"
+#include "pipeline/chunked_run.h"
 #include "support/random_reconstruction.h"
 #include "util/error.h"
 
@@ -148,6 +151,66 @@ bool RunFolderFormat(const uint8_t* data, size_t size) {
                    [&] { ReadFolderDataset(base); });
 }
 
+// Livox's CustomMsg as a bag stores it: what the definition decoder reads without generated headers.
+const char* kCustomMsgDefinition =
+    "std_msgs/Header header\nuint64 timebase\nuint32 point_num\nuint8 lidar_id\nuint8[3] rsvd\n"
+    "CustomPoint[] points\n"
+    "================================================================================\n"
+    "MSG: std_msgs/Header\nuint32 seq\ntime stamp\nstring frame_id\n"
+    "================================================================================\n"
+    "MSG: livox_ros_driver/CustomPoint\nuint32 offset_time\nfloat32 x\nfloat32 y\nfloat32 z\nuint8 reflectivity\n"
+    "uint8 tag\nuint8 line\n";
+
+// Even selectors: the bytes are a definition text to parse; odd ones: a CustomMsg to decode.
+bool RunRosMessages(const uint8_t* data, size_t size) {
+  if (size == 0) return false;
+  return ReadsCleanly([&] {
+    if (data[0] % 2 == 0) {
+      RosMessageDefinition("livox_ros_driver/CustomMsg", std::string(reinterpret_cast<const char*>(data + 1), size - 1));
+    } else {
+      static const RosMessageDefinition custom("livox_ros_driver/CustomMsg", kCustomMsgDefinition);
+      custom.Decode(data + 1, size - 1);
+    }
+  });
+}
+
+// A plan of two chunks as `lvba chunk-plan` writes it.
+const std::string& BaseChunkPlan() {
+  static const std::string dir = [] {
+    const std::string d = Scratch() + "/plan";
+    ChunkPlan plan;
+    plan.dataset = "/data/street", plan.format = "folder", plan.overlap_frames = 1;
+    plan.chunks = {{0, 3, {"000000.png", "000001.png", "000002.png"}}, {2, 4, {"000002.png", "000003.png"}}};
+    WriteChunkPlan(d, plan);
+    return d;
+  }();
+  return dir;
+}
+
+const std::vector<std::string> kChunkPlanFiles = {"plan.json", "chunk_000.images", "chunk_001.images"};
+
+bool RunChunkPlan(const uint8_t* data, size_t size) {
+  if (size == 0) return false;
+  const std::string& base = BaseChunkPlan();
+  return WithFileReplaced(base, kChunkPlanFiles[data[0] % kChunkPlanFiles.size()], data + 1, size - 1,
+                          [&] { ReadChunkPlan(base); });
+}
+
+// A chunk run's report.json as the merge reads it back.
+bool RunChunkReport(const uint8_t* data, size_t size) {
+  if (size == 0) return false;
+  const std::string dir = Scratch() + "/chunk_run";
+  fs::create_directories(dir);
+  WriteBytes(dir + "/report.json", data + 1, size - 1);
+  RunResult result;
+  return ReadsCleanly([&] { AddChunkReport(dir, data[0] % 3, &result); });
+}
+
+const char* kChunkReportSeed =
+    R"({"counts": {"plane_voxels": 120, "plane_points": 5000, "plane_point_fraction": 0.6, "scene_points": 800,)"
+    R"( "global_scene_points": 40, "residual_blocks": 3000, "lidar_lm_iterations": 7, "visual_lm_iterations": 12},)"
+    R"( "degraded": [], "warnings": ["3 non-finite scan points dropped"]})";
+
 void WriteSeed(const std::string& dir, size_t index, size_t selector, const std::string& content) {
   fs::create_directories(dir);
   WriteText(dir + "/seed_" + std::to_string(index), std::string(1, static_cast<char>(selector)) + content);
@@ -175,7 +238,10 @@ const std::vector<Target>& Targets() {
   static const std::vector<Target> targets = {{"colmap_binary", RunColmapBinary},
                                               {"colmap_text", RunColmapText},
                                               {"scans", RunScans},
-                                              {"folder_format", RunFolderFormat}};
+                                              {"folder_format", RunFolderFormat},
+                                              {"ros_messages", RunRosMessages},
+                                              {"chunk_plan", RunChunkPlan},
+                                              {"chunk_report", RunChunkReport}};
   return targets;
 }
 
@@ -195,6 +261,30 @@ void WriteSeeds(const std::string& target, const std::string& dir) {
   } else if (name == std::string("scans")) {
     const auto seeds = ScanSeeds();
     for (size_t i = 0; i < seeds.size(); ++i) WriteSeed(dir, i, seeds[i].first, seeds[i].second);
+  } else if (name == std::string("ros_messages")) {
+    WriteSeed(dir, 0, 0, kCustomMsgDefinition);
+    WriteSeed(dir, 1, 2, "Header header\nfloat64[] values\nstring name\nint8 KIND=3\n"
+                         "================================================================================\n"
+                         "MSG: std_msgs/Header\nuint32 seq\ntime stamp\nstring frame_id\n");
+    // header (seq, stamp, "livox"), timebase, point_num 2, lidar_id, rsvd[3], two points.
+    std::string m;
+    auto put = [&m](const void* p, size_t n) { m.append(static_cast<const char*>(p), n); };
+    const uint32_t seq = 7, sec = 1600000000, nsec = 5000, len = 5, count = 2;
+    const uint64_t timebase = 1600000000000005000ull;
+    put(&seq, 4), put(&sec, 4), put(&nsec, 4), put(&len, 4), m += "livox";
+    put(&timebase, 8), put(&count, 4), m += std::string(4, '\0'), put(&count, 4);
+    for (uint32_t k = 0; k < count; ++k) {
+      const uint32_t offset = 1000 * k;
+      const float xyz[3] = {1.0f + k, 2.0f, 3.0f};
+      put(&offset, 4), put(xyz, 12), m += std::string("\x10\x00\x01", 3);
+    }
+    WriteSeed(dir, 2, 1, m);
+  } else if (name == std::string("chunk_plan")) {
+    for (size_t i = 0; i < kChunkPlanFiles.size(); ++i) {
+      WriteSeed(dir, i, i, ReadBytes(BaseChunkPlan() + "/" + kChunkPlanFiles[i]));
+    }
+  } else if (name == std::string("chunk_report")) {
+    for (size_t i = 0; i < 3; ++i) WriteSeed(dir, i, i, kChunkReportSeed);
   } else {
     for (size_t i = 0; i < kFolderFiles.size(); ++i) {
       WriteSeed(dir, i, i, ReadBytes(BaseFolderDataset() + "/" + kFolderFiles[i]));

@@ -1,7 +1,8 @@
 #pragma once
 // Fuzz targets for the readers of untrusted files: COLMAP models (.bin and .txt, with
-// our side files), scans (KITTI .bin, PCD, PLY) and the folder format (rig.yaml, TUM poses,
-// images.txt, exposures). Each takes raw bytes, puts them where a reader expects a file and reads
+// our side files), scans (KITTI .bin, PCD, PLY), the folder format (rig.yaml, TUM poses,
+// images.txt, exposures), ROS message definitions and the messages they decode (a bag's
+// livox CustomMsg), chunk plans (plan.json and its image lists) and chunk runs' report.json. Each takes raw bytes, puts them where a reader expects a file and reads
 // it. lvba::Error is the expected answer to bad bytes; anything else (another exception, a crash,
 // a sanitizer report) is a bug. The same functions run under libFuzzer (scripts/fuzz.sh) and, on
 // the seeds, the regression inputs and deterministic mutations, in the normal test suite.
