@@ -1,6 +1,7 @@
 #include "lidar/plane_points.h"
 
 #include "geometry/voxel_key.h"
+#include "util/atomic_file.h"
 #include "util/parallel_for.h"
 
 #include <Eigen/Eigenvalues>
@@ -57,6 +58,19 @@ std::vector<PlanePoint> ExtractPlanePoints(const std::vector<PlaneVoxel>& voxels
     for (auto& p : points) out.push_back(std::move(p));
   }
   return out;
+}
+
+void WritePlanePointsPly(const std::string& path, const std::vector<PlanePoint>& points) {
+  AtomicFile file(path);
+  std::ostream& s = file.stream();
+  s << "ply\nformat binary_little_endian 1.0\ncomment lvba LiDAR BA plane points\nelement vertex " << points.size()
+    << "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+    << "end_header\n";
+  for (const PlanePoint& p : points) {
+    const float v[6] = {float(p.xyz.x()), float(p.xyz.y()), float(p.xyz.z()), float(p.normal.x()), float(p.normal.y()), float(p.normal.z())};
+    s.write(reinterpret_cast<const char*>(v), sizeof(v));
+  }
+  file.Commit();
 }
 
 }  // namespace lvba

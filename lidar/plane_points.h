@@ -5,6 +5,7 @@
 // (so scene point generation can take "points captured when the LiDAR was close to this camera").
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -22,5 +23,9 @@ struct PlanePoint {
 std::vector<PlanePoint> ExtractPlanePoints(const std::vector<PlaneVoxel>& voxels,
                                            const std::vector<std::vector<Eigen::Vector3d>>& scans,
                                            const std::vector<Rigid3d>& world_from_scan, double spacing);
+
+// Binary little-endian PLY of the points with their normals (float x y z nx ny nz), written
+// atomically: `lvba lidar-ba`'s plane_points.ply.
+void WritePlanePointsPly(const std::string& path, const std::vector<PlanePoint>& points);
 
 }  // namespace lvba

@@ -133,5 +133,6 @@ add_library(lvba_cli
   cli/model_commands.cc
   cli/run_commands.cc
 )
+target_compile_definitions(lvba_cli PRIVATE LVBA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(lvba_cli PUBLIC lvba_core lvba_colmap_io lvba_dataset lvba_simulator lvba_evaluation lvba_pipeline lvba_interop
                       nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX)

@@ -22,11 +22,8 @@
 #include "geometry/timed_pose.h"
 #include "pipeline/lidar_stage.h"
 #include "pipeline/run_outputs.h"
-#include "util/atomic_directory.h"
-#include "util/atomic_file.h"
-
-#include <nlohmann/json.hpp>
 #include "simulator/simulator.h"
+#include "util/atomic_directory.h"
 #include "util/error.h"
 #include "util/progress.h"
 #include "util/termination.h"
@@ -34,11 +31,6 @@
 
 namespace lvba {
 namespace {
-
-constexpr const char* kVersion = "0.1.0";
-
-// Set by a command that succeeded with a caveat (kExitDegraded); 0 otherwise.
-int exit_code = 0;
 
 void AddConvertModel(CLI::App* app) {
   auto* cmd = app->add_subcommand(
@@ -240,20 +232,6 @@ void AddEval(CLI::App* app) {
   });
 }
 
-// Binary little-endian PLY of plane points with their normals.
-void WritePlanePointsPly(const std::string& path, const std::vector<PlanePoint>& points) {
-  AtomicFile file(path);
-  std::ostream& s = file.stream();
-  s << "ply\nformat binary_little_endian 1.0\ncomment lvba LiDAR BA plane points\nelement vertex " << points.size()
-    << "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
-    << "end_header\n";
-  for (const PlanePoint& p : points) {
-    const float v[6] = {float(p.xyz.x()), float(p.xyz.y()), float(p.xyz.z()), float(p.normal.x()), float(p.normal.y()), float(p.normal.z())};
-    s.write(reinterpret_cast<const char*>(v), sizeof(v));
-  }
-  file.Commit();
-}
-
 void AddLidarBA(CLI::App* app) {
   auto* cmd = app->add_subcommand("lidar-ba",
                                   "Stage 1 alone: LiDAR bundle adjustment (BALM2-style), camera poses moved by eq. 1, "
@@ -278,21 +256,7 @@ void AddLidarBA(CLI::App* app) {
     const LidarStageResult r = RunLidarStage(dataset, opt->stage);
     WritePoseFiles(out.path(), dataset, r.world_from_lidar, r.world_from_cam);
     WritePlanePointsPly(out.path() + "/plane_points.ply", r.plane_points);
-    nlohmann::json report = {{"lidar_ba",
-                              {{"optimised", r.ba.optimised},
-                               {"plane_voxels", r.ba.plane_voxels},
-                               {"plane_point_fraction", r.ba.plane_point_fraction},
-                               {"cost_before", r.ba.initial_cost}, {"cost_after", r.ba.final_cost},
-                               {"thickness_before_m", r.ba.initial_thickness}, {"thickness_after_m", r.ba.final_thickness},
-                               {"lm_iterations", r.ba.lm_iterations}, {"fixed_scans", r.ba.fixed_scans}}},
-                             {"counts", {{"scans", dataset.lidar_frames.size()}, {"scan_points", r.scan_points},
-                                         {"plane_points", r.plane_points.size()}, {"visibility_voxels", r.visibility->NumVoxels()}}},
-                             {"warnings", r.warnings}};
-    {
-      AtomicFile file(out.path() + "/report.json", false);
-      file.stream() << report.dump(2) << "\n";
-      file.Commit();
-    }
+    WriteLidarStageReport(out.path() + "/report.json", dataset, r);
     out.Commit();
     std::printf("lidar-ba: %zu plane voxels, thickness %.4f -> %.4f m, %zu plane points -> %s\n", r.ba.plane_voxels,
                 r.ba.initial_thickness, r.ba.final_thickness, r.plane_points.size(), opt->out.c_str());
@@ -308,17 +272,19 @@ int RunCommandLine(int argc, char** argv) {
   CLI::App app{
       "lvba: LiDAR-Visual Bundle Adjustment (Li et al. 2024). Turns LiDAR scans, images and rough "
       "poses into refined camera poses, exposures, a COLMAP model and a coloured map."};
-  app.set_version_flag("--version", kVersion);
+  app.set_version_flag("--version", LVBA_VERSION);  // CMake's project(VERSION)
   app.require_subcommand(0, 1);
   AddConvertModel(&app);
   AddSimulate(&app);
   AddInspect(&app);
   AddEval(&app);
   AddLidarBA(&app);
-  AddRun(&app);
-  AddDemo(&app);
+  // A command that succeeded with a caveat sets it (kExitDegraded).
+  int exit_code = 0;
+  AddRun(&app, &exit_code);
+  AddDemo(&app, &exit_code);
   AddChunkPlan(&app);
-  AddMergeChunks(&app);
+  AddMergeChunks(&app, &exit_code);
   AddDefaultConfig(&app);
   AddExportColmapPcd(&app);
   AddImportColmapPcd(&app);
@@ -345,7 +311,5 @@ int RunCommandLine(int argc, char** argv) {
   if (app.get_subcommands().empty()) std::cout << app.help();
   return exit_code;
 }
-
-void SetExitCode(int code) { exit_code = code; }
 
 }  // namespace lvba

@@ -6,7 +6,5 @@
 namespace lvba {
 
 int RunCommandLine(int argc, char** argv);
-// The exit code RunCommandLine returns when the command succeeds (default 0).
-void SetExitCode(int code);
 
 }  // namespace lvba

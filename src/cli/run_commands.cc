@@ -168,22 +168,22 @@ void PrintWhere(const std::string& out) {
 
 // A run whose stages found nothing to optimise still wrote every output (with the input poses);
 // it exits with its own code so that scripts can tell it from a refined result and from a failure.
-void ReportDegraded(const RunResult& r) {
+void ReportDegraded(const RunResult& r, int* exit_code) {
   if (r.degraded.empty()) return;
   for (const std::string& reason : r.degraded) std::fprintf(stderr, "lvba: degraded: %s\n", reason.c_str());
   std::fprintf(stderr, "lvba: outputs written, but not refined (exit code %d)\n", kExitDegraded);
-  SetExitCode(kExitDegraded);
+  *exit_code = kExitDegraded;
 }
 
-void PrintRunSummary(const RunResult& r, const std::string& out) {
+void PrintRunSummary(const RunResult& r, const std::string& out, int* exit_code) {
   PrintTable(r);
   PrintWhere(out);
-  ReportDegraded(r);
+  ReportDegraded(r, exit_code);
 }
 
 }  // namespace
 
-void AddRun(CLI::App* app) {
+void AddRun(CLI::App* app, int* exit_code) {
   auto* cmd = app->add_subcommand(
       "run", "The whole pipeline: LiDAR BA -> camera pose update (eq. 1) -> photometric visual BA -> COLMAP model, "
              "database, coloured map, poses, exposures, report.json");
@@ -210,7 +210,7 @@ void AddRun(CLI::App* app) {
       ->capture_default_str();
   cmd->add_flag("--restart", opt->chunked.restart,
                 "with --chunk: run every chunk again, even those a killed run into OUT finished (OUT.chunks/)");
-  cmd->callback([opt] {
+  cmd->callback([opt, exit_code] {
     const RunOptions options = OptionsFrom(opt->switches);
     Dataset dataset = LoadFromArgs(&opt->data);
     if (!opt->switches.config.empty()) dataset.outside_files.push_back(opt->switches.config);
@@ -230,11 +230,11 @@ void AddRun(CLI::App* app) {
     } else {
       r = RunPipeline(dataset, options, opt->out, inputs.dump(), opt->overwrite);
     }
-    PrintRunSummary(r, opt->out);
+    PrintRunSummary(r, opt->out, exit_code);
   });
 }
 
-void AddDemo(CLI::App* app) {
+void AddDemo(CLI::App* app, int* exit_code) {
   auto* cmd = app->add_subcommand(
       "demo", "Simulate a street recording with rough poses and varying exposure (no data needed), run the whole "
               "pipeline on it and print the before/after table");
@@ -259,7 +259,7 @@ void AddDemo(CLI::App* app) {
   AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->add_option("--frames", s.frames, "simulated frames")->capture_default_str();
   cmd->add_option("--seed", s.seed, "simulator seed")->capture_default_str();
-  cmd->callback([opt] {
+  cmd->callback([opt, exit_code] {
     const RunOptions options = OptionsFrom(opt->switches);
     const std::string dataset_dir = opt->out + "/dataset";
     // OUT holds two atomic outputs of their own (the recording and the run), so it is checked
@@ -281,7 +281,7 @@ void AddDemo(CLI::App* app) {
     const RunResult r = RunPipeline(dataset, options, opt->out + "/run", description.dump(), opt->overwrite);
     std::printf("demo: %zu simulated frames (%dx%d), ground truth in %s/gt\n", dataset.camera_frames.size(),
                 opt->sim.width, opt->sim.height, dataset_dir.c_str());
-    PrintRunSummary(r, opt->out + "/run");
+    PrintRunSummary(r, opt->out + "/run", exit_code);
   });
 }
 
@@ -317,7 +317,7 @@ void AddChunkPlan(CLI::App* app) {
   });
 }
 
-void AddMergeChunks(CLI::App* app) {
+void AddMergeChunks(CLI::App* app, int* exit_code) {
   auto* cmd = app->add_subcommand(
       "merge-chunks", "Merge the chunk runs of a `lvba chunk-plan` into the outputs of one run (poses, exposures, "
                       "model, database, coloured map, report)");
@@ -336,7 +336,7 @@ void AddMergeChunks(CLI::App* app) {
   cmd->add_option("--out", opt->out, "output folder (replaced atomically on success)")->required();
   AddOverwriteFlag(cmd, &opt->overwrite);
   AddRunSwitches(cmd, &opt->switches);
-  cmd->callback([opt] {
+  cmd->callback([opt, exit_code] {
     const RunOptions options = OptionsFrom(opt->switches);
     const ChunkPlan plan = ReadChunkPlan(opt->plan);
     DatasetLoadOptions load;
@@ -354,7 +354,7 @@ void AddMergeChunks(CLI::App* app) {
     const nlohmann::json inputs = {{"dataset", plan.dataset}, {"format", plan.format}, {"plan", opt->plan},
                                    {"config", opt->switches.config}};
     const RunResult r = MergeChunkRuns(dataset, options, opt->plan, runs, opt->out, inputs.dump(), opt->overwrite);
-    PrintRunSummary(r, opt->out);
+    PrintRunSummary(r, opt->out, exit_code);
   });
 }
 

@@ -7,10 +7,11 @@ class App;
 
 namespace lvba {
 
-void AddRun(CLI::App* app);
-void AddDemo(CLI::App* app);
+// `exit_code` (RunCommandLine's) becomes kExitDegraded when a run completed unrefined.
+void AddRun(CLI::App* app, int* exit_code);
+void AddDemo(CLI::App* app, int* exit_code);
 void AddChunkPlan(CLI::App* app);
-void AddMergeChunks(CLI::App* app);
+void AddMergeChunks(CLI::App* app, int* exit_code);
 void AddDefaultConfig(CLI::App* app);
 
 }  // namespace lvba

@@ -2,6 +2,9 @@
 
 #include "lidar/camera_pose_update.h"
 #include "dataset/frame_cache.h"
+#include <nlohmann/json.hpp>
+
+#include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/progress.h"
 #include "util/parallel_for.h"
@@ -77,6 +80,29 @@ LidarStageResult RunLidarStage(const Dataset& dataset, const LidarStageOptions& 
   result.visibility = std::make_unique<VisibilityMap>(scans, result.world_from_lidar, lidar_times, camera_times, options.visibility,
                                                       RigShotsOfFrames(dataset));
   return result;
+}
+
+void WriteLidarStageReport(const std::string& path, const Dataset& dataset, const LidarStageResult& r) {
+  const nlohmann::json report = {
+      {"lidar_ba",
+       {{"optimised", r.ba.optimised},
+        {"plane_voxels", r.ba.plane_voxels},
+        {"plane_point_fraction", r.ba.plane_point_fraction},
+        {"cost_before", r.ba.initial_cost},
+        {"cost_after", r.ba.final_cost},
+        {"thickness_before_m", r.ba.initial_thickness},
+        {"thickness_after_m", r.ba.final_thickness},
+        {"lm_iterations", r.ba.lm_iterations},
+        {"fixed_scans", r.ba.fixed_scans}}},
+      {"counts",
+       {{"scans", dataset.lidar_frames.size()},
+        {"scan_points", r.scan_points},
+        {"plane_points", r.plane_points.size()},
+        {"visibility_voxels", r.visibility->NumVoxels()}}},
+      {"warnings", r.warnings}};
+  AtomicFile file(path, false);
+  file.stream() << report.dump(2) << "\n";
+  file.Commit();
 }
 
 }  // namespace lvba

@@ -38,4 +38,7 @@ struct LidarStageResult {
 
 LidarStageResult RunLidarStage(const Dataset& dataset, const LidarStageOptions& options);
 
+// `lvba lidar-ba`'s report.json (the LiDAR BA's figures, counts, warnings), written atomically.
+void WriteLidarStageReport(const std::string& path, const Dataset& dataset, const LidarStageResult& r);
+
 }  // namespace lvba
