@@ -133,11 +133,11 @@ double TotalPlaneCost(const std::vector<PlaneVoxel>& voxels, const std::vector<R
   return cost;
 }
 
-LidarBAResult RunLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scans,
-                         const std::vector<Rigid3d>& initial, const LidarBAOptions& options) {
-  const std::string problem = options.Check();
-  if (!problem.empty()) throw std::invalid_argument("RunLidarBA: " + problem);
-  if (scans.size() != initial.size()) throw std::invalid_argument("RunLidarBA: one initial pose per scan");
+namespace {
+
+// The BA proper, in whatever frame `initial` is given.
+LidarBAResult SolveLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scans, const std::vector<Rigid3d>& initial,
+                           const LidarBAOptions& options) {
   LidarBAResult result;
   result.world_from_scan = initial;
   const size_t m = scans.size();
@@ -279,6 +279,31 @@ LidarBAResult RunLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scans,
   }
   result.world_from_scan = poses;
   result.optimised = true;
+  return result;
+}
+
+}  // namespace
+
+LidarBAResult RunLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scans,
+                         const std::vector<Rigid3d>& initial, const LidarBAOptions& options) {
+  const std::string problem = options.Check();
+  if (!problem.empty()) throw std::invalid_argument("RunLidarBA: " + problem);
+  if (scans.size() != initial.size()) throw std::invalid_argument("RunLidarBA: one initial pose per scan");
+  if (initial.empty()) return SolveLidarBA(scans, initial, options);
+  // The arithmetic runs with the first scan near the origin. In world coordinates far from it (a
+  // drive's later chunks, UTM) the clusters' sums of outer products carry n t t^T terms that cancel
+  // in every covariance, and a rotation about the world origin moves a scan by its distance times
+  // the angle, so the normal equations lose their conditioning: the same 100 simulated frames 1 km
+  // down the road ended 15 cm from the truth instead of 4 (docs/long_recordings.md). The shift is a
+  // whole number of the coarsest voxels (rounded towards zero), so the voxel grids are as before
+  // and a recording that starts within a voxel of the origin gives bit for bit what it gave.
+  double grid = options.voxels.root_voxel_size;
+  for (double size : options.root_voxel_sizes) grid = std::max(grid, size);
+  const Eigen::Vector3d origin = (initial[0].translation / grid).unaryExpr([](double v) { return std::trunc(v); }) * grid;
+  std::vector<Rigid3d> local = initial;
+  for (Rigid3d& p : local) p.translation -= origin;
+  LidarBAResult result = SolveLidarBA(scans, local, options);
+  for (Rigid3d& p : result.world_from_scan) p.translation += origin;
   return result;
 }
 

@@ -3,6 +3,7 @@
 #include "support/jacobian_check.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <random>
 
 #include "dataset/dataset_loader.h"
@@ -117,6 +118,54 @@ TEST(LidarBA, RefusesOptionsThatFailTheirCheckAndMismatchedInputs) {
   bad.max_lm_iterations = 0;
   EXPECT_THROW(RunLidarBA(scans, std::vector<Rigid3d>(2), bad), std::invalid_argument);
   EXPECT_THROW(RunLidarBA(scans, std::vector<Rigid3d>(3), LidarBAOptions()), std::invalid_argument);
+}
+
+// A drifting street placed 1 km and 5 km from the world origin (a long drive's later chunks, UTM
+// coordinates) is adjusted as well as at the origin. In world coordinates there the clusters'
+// covariances cancel large terms and rotations about the origin swamp the normal equations: the
+// chunks of a 2,000-frame drive fell apart past frame 700 (350 m) this way.
+TEST(LidarBA, AccuracyDoesNotDependOnWhereTheOriginIs) {
+  testing::TempDir dir;
+  SimulatorOptions o;
+  o.frames = 40;
+  o.width = 64, o.height = 48;
+  o.lidar_drift_m = 0.01, o.lidar_drift_deg = 0.05;
+  o.seed = 5;
+  Simulate(o, dir / "sim");
+  DatasetLoadOptions load;
+  load.select_keyframes = false;
+  load.validate_images = false;
+  const Dataset d = LoadDataset(dir / "sim", load);
+  const auto& gt = d.ground_truth->world_from_lidar;
+  std::vector<Rigid3d> initial;
+  for (const LidarFrame& f : d.lidar_frames) initial.push_back(f.world_from_lidar);
+  const auto scans = LoadScans(d, 40);
+  // Frame-to-frame error against the truth's relative motion, median over the drive (m).
+  auto frame_to_frame = [&](const std::vector<Rigid3d>& poses) {
+    std::vector<double> e;
+    for (size_t j = 1; j < poses.size(); ++j) {
+      e.push_back(TranslationDifference(poses[j - 1].Inverse() * poses[j], gt[j - 1].Inverse() * gt[j]));
+    }
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    return e[e.size() / 2];
+  };
+  const LidarBAResult near = RunLidarBA(scans, initial, LidarBAOptions());
+  ASSERT_TRUE(near.optimised);
+  const double near_error = frame_to_frame(near.world_from_scan);
+  EXPECT_LT(near_error, 0.5 * frame_to_frame(initial));
+  for (const Eigen::Vector3d offset : {Eigen::Vector3d(1000, 0, 0), Eigen::Vector3d(3000, -4000, 30)}) {
+    std::vector<Rigid3d> far = initial;
+    for (Rigid3d& p : far) p.translation += offset;
+    const LidarBAResult r = RunLidarBA(scans, far, LidarBAOptions());
+    ASSERT_TRUE(r.optimised);
+    EXPECT_LT(frame_to_frame(r.world_from_scan), 1.1 * near_error + 2e-4) << offset.transpose();
+    // The same result, shifted: every pose within a millimetre of the one adjusted at the origin.
+    double worst = 0;
+    for (size_t j = 0; j < far.size(); ++j) {
+      worst = std::max(worst, (r.world_from_scan[j].translation - offset - near.world_from_scan[j].translation).norm());
+    }
+    EXPECT_LT(worst, 1e-3) << offset.transpose();
+  }
 }
 
 TEST(LidarBA, RecoversPerturbedSimulatedPoses) {
