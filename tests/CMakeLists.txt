@@ -34,6 +34,12 @@ if(LVBA_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+# Every input kind broken every way, through the binary (tests/fault_matrix_test.cc; a minute: declared
+# early so that ctest starts it early).
+lvba_add_test(fault_matrix_tests integration fault_matrix_test.cc)
+target_compile_definitions(fault_matrix_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>"
+                           LVBA_WRITE_TEST_BAG="$<TARGET_FILE:lvba_write_test_bag>")
+add_dependencies(fault_matrix_tests lvba lvba_write_test_bag)
 lvba_add_test(core_tests unit geometry_test.cc camera_model_test.cc reconstruction_test.cc parallel_for_test.cc)
 lvba_add_test(colmap_io_tests unit model_io_test.cc database_test.cc)
 lvba_add_test(colmap_interop_tests integration colmap_interop_test.cc)
@@ -105,8 +111,3 @@ lvba_add_test(slurm_tests integration slurm_test.cc)
 target_compile_definitions(slurm_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>" LVBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(slurm_tests lvba)
 
-# Every input kind broken every way, through the binary (tests/fault_matrix_test.cc).
-lvba_add_test(fault_matrix_tests integration fault_matrix_test.cc)
-target_compile_definitions(fault_matrix_tests PRIVATE LVBA_BINARY="$<TARGET_FILE:lvba>"
-                           LVBA_WRITE_TEST_BAG="$<TARGET_FILE:lvba_write_test_bag>")
-add_dependencies(fault_matrix_tests lvba lvba_write_test_bag)

@@ -7,15 +7,18 @@
 // (a committed output) and, for non-finite points, with the warning that counts them.
 //
 // The cases run in the order of kFaults for each kind; a count of all of them is printed at the
-// end of each kind (BENCHMARKS.md sums them).
+// end of each kind (BENCHMARKS.md sums them). bench/fault_matrix.sh runs the long matrix: the same
+// with every file also cut at many more lengths (LVBA_FAULT_MATRIX_CUTS).
 
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -50,6 +53,7 @@ enum class Fault {
   kDirectory,
   kUnreadable,
   kSymlinkLoop,
+  kCutAt,  // the long matrix only: cut at a fraction of the file (LVBA_FAULT_MATRIX_CUTS)
 };
 
 const Fault kFaults[] = {Fault::kMissing,        Fault::kEmpty,     Fault::kTruncatedTo1, Fault::kTruncatedTo1001,
@@ -70,8 +74,15 @@ const char* FaultName(Fault f) {
     case Fault::kDirectory: return "a directory in its place";
     case Fault::kUnreadable: return "unreadable (mode 000)";
     case Fault::kSymlinkLoop: return "a symlink loop";
+    case Fault::kCutAt: return "cut within";
   }
   return "?";
+}
+
+// The long matrix (bench/fault_matrix.sh) cuts every file at this many more lengths, evenly spaced.
+int ExtraCuts() {
+  const char* e = std::getenv("LVBA_FAULT_MATRIX_CUTS");
+  return e == nullptr ? 0 : std::max(0, std::atoi(e));
 }
 
 // How a file holds numbers, for the NaN / Inf faults.
@@ -312,7 +323,7 @@ void WriteBytes(const std::string& path, const std::string& bytes) {
 
 // Applies `fault` to `path` (a hard link into the fixture: it is replaced, never written through).
 // Returns false when the fault does not apply to this kind (no numbers to poison).
-bool Break(const std::string& path, Fault fault, const InputKind& kind) {
+bool Break(const std::string& path, Fault fault, const InputKind& kind, double cut_fraction) {
   const std::string bytes = testing::ReadText(path);
   fs::remove(path);
   switch (fault) {
@@ -332,6 +343,9 @@ bool Break(const std::string& path, Fault fault, const InputKind& kind) {
       return true;
     case Fault::kLastByteCut:
       WriteBytes(path, bytes.substr(0, bytes.size() - 1));
+      return true;
+    case Fault::kCutAt:
+      WriteBytes(path, bytes.substr(0, static_cast<size_t>(cut_fraction * bytes.size()) + 1));
       return true;
     case Fault::kRandomBytes: {
       std::mt19937 rng(7);
@@ -402,8 +416,11 @@ int FaultMatrix::TryKind(const InputKind& kind) {
   int tried = 0, failed_cleanly = 0, completed = 0;
   std::string passed_faults;
   std::map<int, int> codes;
-  for (Fault fault : kFaults) {
-    SCOPED_TRACE(kind.name + ": " + FaultName(fault));
+  const size_t fixed = std::size(kFaults), cuts = static_cast<size_t>(ExtraCuts());
+  for (size_t c = 0; c < fixed + cuts; ++c) {
+    const Fault fault = c < fixed ? kFaults[c] : Fault::kCutAt;
+    const double cut_fraction = c < fixed ? 0.0 : double(c - fixed + 1) / double(cuts + 1);
+    SCOPED_TRACE(kind.name + ": " + FaultName(fault) + (c < fixed ? "" : " " + std::to_string(cut_fraction)));
     if (fault == Fault::kUnreadable && WithoutFileCapabilities().empty()) continue;
     testing::TempDir dir;
     const std::string top = fs::path(kind.file).begin()->string();
@@ -414,7 +431,7 @@ int FaultMatrix::TryKind(const InputKind& kind) {
     }
     const std::string broken = dir / kind.file;
     const char first_byte = testing::ReadText(broken).substr(0, 1).c_str()[0];
-    if (!Break(broken, fault, kind)) continue;
+    if (!Break(broken, fault, kind, cut_fraction)) continue;
     // The earlier output of this command, which no failed run may touch.
     const std::string out = dir / "out";
     fs::create_directories(out);
@@ -431,7 +448,7 @@ int FaultMatrix::TryKind(const InputKind& kind) {
     ++tried, ++codes[r.exit_code];
     const std::string name = fault == Fault::kMissing && !kind.missing_names.empty() ? kind.missing_names
                                                                                      : fs::path(kind.file).filename().string();
-    const bool may_pass = fault == Fault::kTruncatedTo1001 || fault == Fault::kTruncatedToHalf ||
+    const bool may_pass = fault == Fault::kTruncatedTo1001 || fault == Fault::kTruncatedToHalf || fault == Fault::kCutAt ||
                           fault == Fault::kLastByteCut || fault == Fault::kRandomBytes ||
                           (kind.optional && fault == Fault::kMissing) ||
                           (kind.empty_is_valid && fault == Fault::kEmpty) ||
