@@ -35,6 +35,7 @@
 #include "util/hash.h"
 #include "util/progress.h"
 #include "util/readable_file.h"
+#include "util/termination.h"
 
 namespace lvba {
 namespace {
@@ -637,6 +638,12 @@ Dataset ReadRosbag(const std::string& bag_path, const DatasetLoadOptions& option
   // Unpack into a private folder, then rename it into place: an interrupted or concurrent run never
   // leaves or reads a half-written cache.
   const std::string temp = dir + ".tmp-" + std::to_string(::getpid());
+  // Removed by a SIGTERM or Ctrl-C too (util/termination.h), and unregistered once renamed or gone.
+  RegisterTemporary(temp);
+  struct Unregister {
+    const std::string& path;
+    ~Unregister() { UnregisterTemporary(path); }
+  } unregister{temp};
   std::error_code ec;
   fs::remove_all(temp, ec);
   fs::create_directories(temp + "/scans", ec);

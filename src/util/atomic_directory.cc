@@ -101,7 +101,13 @@ void AtomicDirectory::Commit() {
         old = TemporarySibling(final_path_ + ".old");
         RegisterTemporary(old);
         RenameOrThrow(final_path_, old);
-        RenameOrThrow(temp_path_, final_path_);
+        try {
+          RenameOrThrow(temp_path_, final_path_);
+        } catch (...) {
+          std::rename(old.c_str(), final_path_.c_str());  // the earlier output back in its place
+          UnregisterTemporary(old);
+          throw;
+        }
         UnregisterTemporary(temp_path_);
       }
     } else {
