@@ -410,7 +410,7 @@ std::vector<Keypoint> Database::ReadKeypoints(image_t image_id) const {
   }
   const std::vector<char> blob = s.Blob(2, rows, cols, sizeof(float), what);
   std::vector<float> values(blob.size() / sizeof(float));
-  std::memcpy(values.data(), blob.data(), blob.size());  // a char buffer is not a float array
+  if (!values.empty()) std::memcpy(values.data(), blob.data(), blob.size());  // a char buffer is not a float array
   const float* v = values.data();
   std::vector<Keypoint> keypoints(rows);
   for (int64_t i = 0; i < rows; ++i) {

@@ -34,7 +34,7 @@ ScanReadResult ReadKittiBin(const std::string& path) {
   const size_t n = bytes.size() / (4 * sizeof(float));
   result.points.reserve(n);
   std::vector<float> v(4 * n);
-  std::memcpy(v.data(), bytes.data(), v.size() * sizeof(float));  // a char buffer is not a float array
+  if (!v.empty()) std::memcpy(v.data(), bytes.data(), v.size() * sizeof(float));  // a char buffer is not a float array
   for (size_t i = 0; i < n; ++i) {
     if (!std::isfinite(v[4 * i]) || !std::isfinite(v[4 * i + 1]) || !std::isfinite(v[4 * i + 2])) {
       ++result.num_non_finite_dropped;
