@@ -112,6 +112,20 @@ std::vector<std::vector<Eigen::Vector3d>> LoadScans(const Dataset& d, double max
   return scans;
 }
 
+// A simulated street of `frames` (tiny images: only the scans are used), loaded with every frame.
+Dataset SimulateStreetScans(const std::string& dir, int frames, double drift_m, double drift_deg, uint32_t seed) {
+  SimulatorOptions o;
+  o.frames = frames;
+  o.width = 64, o.height = 48;
+  o.lidar_drift_m = drift_m, o.lidar_drift_deg = drift_deg;
+  o.seed = seed;
+  Simulate(o, dir);
+  DatasetLoadOptions load;
+  load.select_keyframes = false;
+  load.validate_images = false;
+  return LoadDataset(dir, load);
+}
+
 TEST(LidarBA, RefusesOptionsThatFailTheirCheckAndMismatchedInputs) {
   const std::vector<std::vector<Eigen::Vector3d>> scans(2, std::vector<Eigen::Vector3d>(10, Eigen::Vector3d::Ones()));
   LidarBAOptions bad;
@@ -126,16 +140,7 @@ TEST(LidarBA, RefusesOptionsThatFailTheirCheckAndMismatchedInputs) {
 // chunks of a 2,000-frame drive fell apart past frame 700 (350 m) this way.
 TEST(LidarBA, AccuracyDoesNotDependOnWhereTheOriginIs) {
   testing::TempDir dir;
-  SimulatorOptions o;
-  o.frames = 40;
-  o.width = 64, o.height = 48;
-  o.lidar_drift_m = 0.01, o.lidar_drift_deg = 0.05;
-  o.seed = 5;
-  Simulate(o, dir / "sim");
-  DatasetLoadOptions load;
-  load.select_keyframes = false;
-  load.validate_images = false;
-  const Dataset d = LoadDataset(dir / "sim", load);
+  const Dataset d = SimulateStreetScans(dir / "sim", 40, 0.01, 0.05, 5);
   const auto& gt = d.ground_truth->world_from_lidar;
   std::vector<Rigid3d> initial;
   for (const LidarFrame& f : d.lidar_frames) initial.push_back(f.world_from_lidar);
@@ -170,15 +175,7 @@ TEST(LidarBA, AccuracyDoesNotDependOnWhereTheOriginIs) {
 
 TEST(LidarBA, RecoversPerturbedSimulatedPoses) {
   testing::TempDir dir;
-  SimulatorOptions o;
-  o.frames = 12;
-  o.width = 64, o.height = 48;
-  o.lidar_drift_m = 0, o.lidar_drift_deg = 0;
-  Simulate(o, dir / "sim");
-  DatasetLoadOptions load;
-  load.select_keyframes = false;
-  load.validate_images = false;
-  const Dataset d = LoadDataset(dir / "sim", load);
+  const Dataset d = SimulateStreetScans(dir / "sim", 12, 0, 0, SimulatorOptions().seed);
   const auto& gt = d.ground_truth->world_from_lidar;
   std::mt19937 rng(4);
   std::vector<Rigid3d> initial = gt;
