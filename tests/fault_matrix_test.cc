@@ -323,8 +323,7 @@ void WriteBytes(const std::string& path, const std::string& bytes) {
 
 // Applies `fault` to `path` (a hard link into the fixture: it is replaced, never written through).
 // Returns false when the fault does not apply to this kind (no numbers to poison).
-bool Break(const std::string& path, Fault fault, const InputKind& kind, double cut_fraction) {
-  const std::string bytes = testing::ReadText(path);
+bool Break(const std::string& path, const std::string& bytes, Fault fault, const InputKind& kind, double cut_fraction) {
   fs::remove(path);
   switch (fault) {
     case Fault::kMissing:
@@ -430,8 +429,9 @@ int FaultMatrix::TryKind(const InputKind& kind) {
       fs::copy(fixture_->path() + "/sim", dir / "sim", fs::copy_options::recursive | fs::copy_options::create_hard_links);
     }
     const std::string broken = dir / kind.file;
-    const char first_byte = testing::ReadText(broken).substr(0, 1).c_str()[0];
-    if (!Break(broken, fault, kind, cut_fraction)) continue;
+    const std::string original = testing::ReadText(broken);
+    const char first_byte = original.empty() ? '\0' : original[0];
+    if (!Break(broken, original, fault, kind, cut_fraction)) continue;
     // The earlier output of this command, which no failed run may touch.
     const std::string out = dir / "out";
     fs::create_directories(out);
