@@ -186,7 +186,9 @@ TEST_F(ChunkedRun, MergedResultIsRefinedWithOneExposureScale) {
   EXPECT_TRUE(fs::is_directory(*dir_ / "chunked/depths"));
   EXPECT_EQ(std::distance(fs::directory_iterator(*dir_ / "chunked/depths"), fs::directory_iterator()), 20);
   for (const auto& entry : fs::recursive_directory_iterator(*dir_ / "chunked")) {
-    if (entry.path().filename() == "depths") EXPECT_EQ(entry.path().parent_path(), fs::path(*dir_ / "chunked")) << entry.path();
+    if (entry.path().filename() == "depths") {
+      EXPECT_EQ(entry.path().parent_path(), fs::path(*dir_ / "chunked")) << entry.path();
+    }
   }
   if (testing::ColmapAvailable()) {
     const auto a = testing::RunCommand("colmap model_analyzer --path " + (*dir_ / "chunked/sparse/0"));
@@ -276,6 +278,45 @@ TEST_F(ChunkedRun, AKilledRunResumesWithItsFinishedChunks) {
   const auto restarted = testing::RunCommand(kLvba + " run" + args + " --restart --out " + out + "_restart");
   ASSERT_EQ(restarted.exit_code, 0) << restarted.output;
   EXPECT_EQ(Report("killed_restart")["chunks_kept"].get<int>(), 0);
+}
+
+// A chunk that broke inside (here: its first two overlap frames moved 30 cm, as a chunk whose BA
+// slid would) is merged, but named: exit 3, the frames to look at, the seam in report.json. The
+// good chunks of the same run stay within the limit; a raised limit accepts the chunk.
+TEST_F(ChunkedRun, ABadChunkIsNamedAndTheRunIsDegraded) {
+  ASSERT_EQ(Chunked().exit_code, 0) << Chunked().output;
+  testing::TempDir dir;
+  const std::string plan = dir / "plan";
+  fs::copy(*dir_ / "chunked/chunks", plan, fs::copy_options::recursive);
+  Reconstruction model = ReadModel(plan + "/run_002/sparse/0");
+  for (const char* name : {"000012.png", "000013.png"}) {
+    Image& image = model.GetImage(model.FindImageWithName(name)->image_id);
+    Rigid3d world_from_cam = image.cam_from_world.Inverse();
+    world_from_cam.translation += Eigen::Vector3d(0.3, 0, 0);
+    image.cam_from_world = world_from_cam.Inverse();
+  }
+  fs::remove_all(plan + "/run_002/sparse/0");
+  WriteModel(plan + "/run_002/sparse/0", model);
+
+  const auto merged = testing::RunCommand(kLvba + " merge-chunks --plan " + plan + " --quiet --no-eval --out " + dir / "out");
+  EXPECT_EQ(merged.exit_code, 3) << merged.output;
+  EXPECT_NE(merged.output.find("lvba: degraded: chunk 2 (frames 12..19) disagrees with chunk 1 in their overlap (frames "
+                               "12..15)"),
+            std::string::npos)
+      << merged.output;
+  EXPECT_NE(merged.output.find("look at the input poses and scans of frames 12..19"), std::string::npos) << merged.output;
+  const nlohmann::json r = nlohmann::json::parse(Slurp(dir / "out/report.json"));
+  EXPECT_EQ(r["status"], "degraded");
+  EXPECT_FALSE(r["chunks"][1]["overlap_past_limit"].get<bool>());
+  EXPECT_TRUE(r["chunks"][2]["overlap_past_limit"].get<bool>());
+  EXPECT_GT(r["chunks"][2]["overlap_translation_m"].get<double>(), 0.1);
+  EXPECT_NE(Slurp(dir / "out/report.html").find("past the limit"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "out/sparse/0/images.bin"));  // degraded, not failed: the outputs are whole
+
+  std::ofstream(dir / "lenient.yaml") << "chunks:\n  max_overlap_m: 0.5\n";
+  const auto lenient = testing::RunCommand(kLvba + " merge-chunks --plan " + plan + " --quiet --no-eval --config " +
+                                           dir / "lenient.yaml" + " --out " + dir / "lenient");
+  EXPECT_EQ(lenient.exit_code, 0) << lenient.output;
 }
 
 TEST_F(ChunkedRun, AFailingChunkIsNamedAndNothingIsWritten) {

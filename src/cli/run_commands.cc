@@ -166,12 +166,13 @@ void PrintWhere(const std::string& out) {
               out.c_str(), out.c_str());
 }
 
-// A run whose stages found nothing to optimise still wrote every output (with the input poses);
-// it exits with its own code so that scripts can tell it from a refined result and from a failure.
+// A run whose stages found nothing to optimise still wrote every output (with the input poses), as
+// does a chunked run with a bad chunk; it exits with its own code so that scripts can tell it from
+// a refined result and from a failure.
 void ReportDegraded(const RunResult& r, int* exit_code) {
   if (r.degraded.empty()) return;
   for (const std::string& reason : r.degraded) std::fprintf(stderr, "lvba: degraded: %s\n", reason.c_str());
-  std::fprintf(stderr, "lvba: outputs written, but not refined (exit code %d)\n", kExitDegraded);
+  std::fprintf(stderr, "lvba: outputs written, but degraded as above (exit code %d)\n", kExitDegraded);
   *exit_code = kExitDegraded;
 }
 

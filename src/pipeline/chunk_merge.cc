@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "colmap_io/model_io.h"
@@ -59,6 +60,32 @@ Rigid3d AverageAlignment(const std::vector<Rigid3d>& merged, const std::vector<R
 }
 
 }  // namespace
+
+std::string ChunkOverlapLimits::Check() const {
+  if (!(max_translation_m > 0)) return "chunks.max_overlap_m must be > 0";
+  if (!(max_rotation_deg > 0)) return "chunks.max_overlap_deg must be > 0";
+  return "";
+}
+
+std::vector<std::string> ChunksPastOverlapLimits(const ChunkPlan& plan, const MergedChunks& merged,
+                                                 const ChunkOverlapLimits& limits) {
+  std::vector<std::string> bad;
+  for (size_t k = 1; k < merged.chunks.size() && k < plan.chunks.size(); ++k) {
+    const ChunkMergeInfo& m = merged.chunks[k];
+    if (limits.Within(m.overlap_translation_m, m.overlap_rotation_deg)) continue;
+    const Chunk& c = plan.chunks[k];
+    const Chunk& previous = plan.chunks[k - 1];
+    char line[512];
+    std::snprintf(line, sizeof(line),
+                  "chunk %zu (frames %zu..%zu) disagrees with chunk %zu in their overlap (frames %zu..%zu) by %.3f m / "
+                  "%.3f deg after alignment, past chunks.max_overlap_m %.3f / chunks.max_overlap_deg %.3f: look at the "
+                  "input poses and scans of frames %zu..%zu",
+                  k, c.first, c.last - 1, k - 1, c.first, previous.last - 1, m.overlap_translation_m, m.overlap_rotation_deg,
+                  limits.max_translation_m, limits.max_rotation_deg, c.first, c.last - 1);
+    bad.push_back(line);
+  }
+  return bad;
+}
 
 MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vector<std::string>& run_dirs) {
   const size_t n = d.camera_frames.size();

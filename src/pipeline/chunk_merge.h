@@ -14,7 +14,8 @@
 //     the overlap of merged_eps / chunk_eps, so the sequence has one scale with frame 0 at 1.
 //   - Scene points: those whose reference frame a chunk owns, moved by its transform; every
 //     observation is re-projected with the merged pose of its frame.
-// The disagreement that is left in the overlaps (after alignment) is reported per chunk.
+// The disagreement that is left in the overlaps (after alignment) is reported per chunk; a chunk
+// past ChunkOverlapLimits is named and the run is degraded (exit 3), its outputs still written.
 
 #include <string>
 #include <vector>
@@ -34,6 +35,20 @@ struct ChunkMergeInfo {
   size_t points3D = 0;               // scene points taken from this chunk
 };
 
+// How far two neighbouring chunks may still disagree in their overlap frames (median over the
+// overlap, after the alignment) before the later one counts as bad. Agreeing chunks measured
+// 1.6-8.5 mm on the simulated streets (bench/long_chunks.sh) and broken ones 22 cm / 0.56 deg and
+// more; 5 cm is where the merged map shows a double wall at the seam.
+struct ChunkOverlapLimits {
+  double max_translation_m = 0.05;
+  double max_rotation_deg = 0.25;
+  // NaN (a chunk whose poses are not finite) is past any limit.
+  bool Within(double translation_m, double rotation_deg) const {
+    return translation_m <= max_translation_m && rotation_deg <= max_rotation_deg;
+  }
+  std::string Check() const;
+};
+
 struct MergedChunks {
   std::vector<Rigid3d> world_from_cam;    // per camera frame of the dataset
   std::vector<Rigid3d> world_from_lidar;  // per LiDAR frame of the dataset
@@ -45,5 +60,10 @@ struct MergedChunks {
 // `dataset`: the whole recording as planned (its camera frames are the plan's, in order);
 // `run_dirs[k]`: the `lvba run` output of chunk k (sparse/0, poses/lidar_poses.txt).
 MergedChunks MergeChunks(const Dataset& dataset, const ChunkPlan& plan, const std::vector<std::string>& run_dirs);
+
+// One sentence per chunk whose overlap with the chunk before it is past `limits`: the chunk, its
+// frames, the disagreement and the frames to look at (the overlap and the chunk's own).
+std::vector<std::string> ChunksPastOverlapLimits(const ChunkPlan& plan, const MergedChunks& merged,
+                                                 const ChunkOverlapLimits& limits);
 
 }  // namespace lvba

@@ -122,6 +122,16 @@ void MergeAndWrite(const Dataset& d, const RunOptions& options, const ChunkPlan&
                   k, merged.chunks[k].overlap_translation_m, merged.chunks[k].overlap_rotation_deg,
                   merged.chunks[k].exposure_scale);
     log->Info(line);
+    if (k > 0) {
+      result->chunk_overlaps.push_back(
+          {plan.chunks[k].first, merged.chunks[k].overlap_translation_m, merged.chunks[k].overlap_rotation_deg});
+    }
+  }
+  // A bad chunk is merged (the outputs stay complete) but never silently: the run is degraded.
+  result->chunk_overlap_limits = options.chunk_overlap;
+  for (const std::string& bad : ChunksPastOverlapLimits(plan, merged, options.chunk_overlap)) {
+    log->Warn(bad);
+    result->degraded.push_back(bad);
   }
   result->world_from_cam = merged.world_from_cam;
   result->world_from_lidar = merged.world_from_lidar;
@@ -165,10 +175,14 @@ void MergeAndWrite(const Dataset& d, const RunOptions& options, const ChunkPlan&
                        RotationDifferenceDeg(m.merged_from_chunk.rotation, Eigen::Quaterniond::Identity())},
                       {"overlap_translation_m", m.overlap_translation_m},
                       {"overlap_rotation_deg", m.overlap_rotation_deg},
+                      {"overlap_past_limit", k > 0 && !options.chunk_overlap.Within(m.overlap_translation_m,
+                                                                                    m.overlap_rotation_deg)},
                       {"exposure_scale", m.exposure_scale},
                       {"points3D", m.points3D}});
   }
   report["chunks"] = chunks;
+  report["chunk_overlap_limits"] = {{"max_overlap_m", options.chunk_overlap.max_translation_m},
+                                    {"max_overlap_deg", options.chunk_overlap.max_rotation_deg}};
   report["chunks_kept"] = chunks_kept;  // finished chunks of a killed run that were not run again
   {
     AtomicFile file(out->path() + "/report.json", false);

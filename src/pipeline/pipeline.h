@@ -52,6 +52,14 @@ struct RunResult {
     std::optional<CorrectionEvidence> evidence;  // the patch BA's last solve
   };
   std::vector<RigCorrection> rig_corrections;
+  // A chunked run or merge: each later chunk's disagreement with the one before in their overlap
+  // (after the alignment), plotted along the drive in report.html, and the limits it was held to.
+  struct ChunkOverlap {
+    size_t first_frame = 0;
+    double translation_m = 0, rotation_deg = 0;
+  };
+  std::vector<ChunkOverlap> chunk_overlaps;
+  ChunkOverlapLimits chunk_overlap_limits;
   std::vector<StageTiming> timings;
   double peak_rss_mib = 0;
   FrameCache::Stats frame_reads;  // files read from disk, reads the cache saved, what it held at the end

@@ -123,6 +123,10 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
       {"evaluation.min_range", "LiDAR points nearer the scanner are not coloured (m)", &e.map.min_range},
       {"evaluation.max_range", "nor farther ones (m; 0: no limit)", &e.map.max_range},
       {"evaluation.max_splat", "largest splat half-size (pixels), render: splat", &e.render.max_splat_half_size},
+      // Chunked runs and merges (docs/long_recordings.md).
+      {"chunks.max_overlap_m", "a chunk disagreeing more with the one before in their overlap is bad: exit 3 (m)",
+       &o->chunk_overlap.max_translation_m},
+      {"chunks.max_overlap_deg", "the same, rotation (deg)", &o->chunk_overlap.max_rotation_deg},
       {"output.write_pcd", "also write map_rgb.pcd", &o->write_pcd},
       {"output.images", "images/ for 3DGS / nerfstudio: links, or undistorted PINHOLE copies", &o->trainer.images},
       {"output.depths", "depths/<stem>.png: LiDAR depth per image, 16-bit millimetres, 0 = none", &o->trainer.depths},

@@ -31,8 +31,9 @@ std::string Number(double v, int digits) {
   return s.str();
 }
 
-// One SVG line chart: a polyline per series over the frame index.
-std::string LineChart(const std::string& y_label, const std::vector<std::pair<std::string, std::vector<double>>>& series) {
+// One SVG line chart: a polyline per series over its index (`x_label`: what the index counts).
+std::string LineChart(const std::string& y_label, const std::vector<std::pair<std::string, std::vector<double>>>& series,
+                      const std::string& x_label = "frame") {
   const double w = 760, h = 240, m = 45;
   double lo = 1e300, hi = -1e300;
   size_t n = 0;
@@ -52,7 +53,7 @@ std::string LineChart(const std::string& y_label, const std::vector<std::pair<st
     << "<line x1=\"" << m << "\" y1=\"" << h - m << "\" x2=\"" << w - 10 << "\" y2=\"" << h - m << "\" stroke=\"black\"/>"
     << "<line x1=\"" << m << "\" y1=\"10\" x2=\"" << m << "\" y2=\"" << h - m << "\" stroke=\"black\"/>"
     << "<text x=\"5\" y=\"20\">" << Number(hi, 2) << "</text><text x=\"5\" y=\"" << h - m << "\">" << Number(lo, 2)
-    << "</text><text x=\"" << w / 2 << "\" y=\"" << h - 12 << "\" text-anchor=\"middle\">frame (" << n
+    << "</text><text x=\"" << w / 2 << "\" y=\"" << h - 12 << "\" text-anchor=\"middle\">" << Escape(x_label) << " (" << n
     << ")</text><text x=\"" << m + 5 << "\" y=\"22\">" << Escape(y_label) << "</text>";
   for (size_t k = 0; k < series.size(); ++k) {
     const std::vector<double>& v = series[k].second;
@@ -130,6 +131,22 @@ void WriteHtmlReport(const std::string& path, const RunResult& r, const std::str
                                {"final", PsnrPerImage(r.final)}})
     << "\n<h2>Relative exposure time</h2>\n"
     << LineChart("eps (first frame 1)", {{"estimated", r.exposures}}) << "\n";
+  if (!r.chunk_overlaps.empty()) {
+    // Along the drive: a chunk past the limit is where the merged map has a seam.
+    std::vector<double> mm, limit;
+    s << "<h2>Chunk overlaps</h2><p>Each chunk's disagreement with the chunk before it in their shared frames, after "
+         "the alignment (median). Past the limit the run is degraded.</p>\n"
+      << "<table><tr><th>chunk</th><th>first frame</th><th>translation (mm)</th><th>rotation (deg)</th><th></th></tr>\n";
+    for (size_t k = 0; k < r.chunk_overlaps.size(); ++k) {
+      const RunResult::ChunkOverlap& o = r.chunk_overlaps[k];
+      mm.push_back(1000 * o.translation_m);
+      limit.push_back(1000 * r.chunk_overlap_limits.max_translation_m);
+      s << "<tr><td>" << k + 1 << "</td><td>" << o.first_frame << "</td><td>" << Number(1000 * o.translation_m, 2)
+        << "</td><td>" << Number(o.rotation_deg, 4) << "</td><td>"
+        << (r.chunk_overlap_limits.Within(o.translation_m, o.rotation_deg) ? "" : "past the limit") << "</td></tr>\n";
+    }
+    s << "</table>\n" << LineChart("overlap disagreement (mm)", {{"limit", limit}, {"chunks", mm}}, "chunk") << "\n";
+  }
   if (!panels.empty()) {
     s << "<h2>Rendered map | raw image | error x4</h2><p>Magenta: no map point. Top of each pair: input poses; "
          "bottom: final poses and exposures.</p>\n";
@@ -149,6 +166,11 @@ void WriteHtmlReport(const std::string& path, const RunResult& r, const std::str
     << "<h2>Timings</h2><table>";
   for (const StageTiming& t : r.timings) s << "<tr><td>" << Escape(t.stage) << "</td><td>" << Number(t.seconds, 1) << " s</td></tr>";
   s << "</table>\n";
+  if (!r.degraded.empty()) {
+    s << "<h2>Degraded</h2><ul>";
+    for (const std::string& d : r.degraded) s << "<li>" << Escape(d) << "</li>";
+    s << "</ul>\n";
+  }
   if (!r.warnings.empty()) {
     s << "<h2>Warnings</h2><ul>";
     for (const std::string& w : r.warnings) s << "<li>" << Escape(w) << "</li>";

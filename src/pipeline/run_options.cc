@@ -12,6 +12,8 @@ std::string RunOptions::Check() const {
   if (!problem.empty()) return problem;
   problem = evaluation.Check();
   if (!problem.empty()) return "evaluation: " + problem;
+  problem = chunk_overlap.Check();
+  if (!problem.empty()) return problem;
   return trainer.Check();
 }
 

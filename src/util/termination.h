@@ -4,7 +4,8 @@
 // them. With InstallTerminationCleanup() a signal instead removes every registered temporary (an
 // output folder or file being built, a lock file), then ends the process with the same signal, so
 // the caller still sees it killed. The handler only writes a byte to a pipe; a watcher thread does
-// the removing. A commit (the renames that publish an output) holds the registry, so a signal that
+// the removing, after parking every other thread (a real-time signal whose handler never returns)
+// so that no writer recreates what it removed. A commit (the renames that publish an output) holds the registry, so a signal that
 // arrives meanwhile waits for it and the output is either published whole or not at all.
 
 #include <mutex>
