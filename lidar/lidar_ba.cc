@@ -2,7 +2,6 @@
 
 #include <stdexcept>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <set>
 
 #include "lidar/plane_cost.h"
+#include "lidar/scan_normal_equations.h"
 #include "util/progress.h"
 #include "util/parallel_for.h"
 
@@ -30,22 +30,26 @@ Rigid3d Perturb(const Rigid3d& pose, const Eigen::Matrix<double, 6, 1>& delta) {
 }
 
 // Gradient and Hessian over the free scans (`param[scan]`: its parameter block, -1 when held
-// fixed). Only the upper triangle of `h` is formed: the solver reads no more, and a voxel seen by
-// m scans adds m (m + 1) / 2 blocks instead of m^2. Sums are per thread, then in thread order, so
-// the result is the same for a given thread count. `scratch` keeps the per-thread matrices between
-// calls: allocating them afresh cost more in page faults than the sums themselves.
+// fixed), into `h` (its pattern set). Only the upper triangle is formed: the solver reads no more,
+// and a voxel seen by m scans adds m (m + 1) / 2 blocks instead of m^2. Sums are per thread (the
+// first thread's in `h`, the others' in `partial`), then in thread order, so the result is the
+// same for a given thread count. `partial` keeps its storage between calls: allocating it afresh
+// cost more in page faults than the sums themselves.
 void Assemble(const std::vector<PlaneVoxel>& voxels, const std::vector<Rigid3d>& poses, const std::vector<int>& param,
-              int free_scans, std::vector<Eigen::MatrixXd>* scratch, Eigen::VectorXd* g, Eigen::MatrixXd* h,
-              double* cost) {
-  const int dim = 6 * free_scans;
+              std::vector<ScanNormalEquations>* partial, Eigen::VectorXd* g, ScanNormalEquations* h, double* cost) {
+  const int dim = h->Dimension();
   const int threads = LoopThreads();
-  scratch->resize(threads);
+  partial->resize(threads - 1);
+  for (ScanNormalEquations& p : *partial) {
+    if (p.Dimension() != dim || p.IsSparse() != h->IsSparse()) p.SharePattern(*h);
+  }
+  const auto sums_of = [&](int t) { return t == 0 ? h : &(*partial)[t - 1]; };
   std::vector<Eigen::VectorXd> gs(threads, Eigen::VectorXd::Zero(dim));
   std::vector<double> costs(threads, 0.0);
   // One index per thread under the static schedule: each thread touches its own pages first.
-  ParallelForStatic(threads, [&](long, int t) { (*scratch)[t].setZero(dim, dim); });
+  ParallelForStatic(threads, [&](long, int t) { sums_of(t)->SetZero(); });
   ParallelForStatic(static_cast<long>(voxels.size()), [&](long v, int t) {
-    Eigen::MatrixXd& ht = (*scratch)[t];
+    ScanNormalEquations& ht = *sums_of(t);
     const PlaneVoxel& voxel = voxels[v];
     const PlaneCostDerivatives d = PlaneCostWithDerivatives(WorldClusters(voxel, poses));
     costs[t] += d.cost;
@@ -56,18 +60,14 @@ void Assemble(const std::vector<PlaneVoxel>& voxels, const std::vector<Rigid3d>&
       // voxel.scans is sorted and param increasing in the scan index, so pb > pa for b > a.
       for (size_t b = a; b < voxel.scans.size(); ++b) {
         const int pb = param[voxel.scans[b]];
-        if (pb >= 0) ht.block<6, 6>(6 * pa, 6 * pb) += d.HessianBlock(a, b);
+        if (pb >= 0) ht.AddToBlock(pa, pb, d.HessianBlock(a, b));
       }
     }
   });
   *g = gs[0];
   *cost = costs[0];
   for (int t = 1; t < threads; ++t) *g += gs[t], *cost += costs[t];
-  std::swap(*h, (*scratch)[0]);
-  for (int t = 1; t < threads; ++t) {
-    const Eigen::MatrixXd& ht = (*scratch)[t];
-    ParallelFor(dim, [&](long c) { h->col(c).head(c + 1) += ht.col(c).head(c + 1); }, 64);
-  }
+  for (int t = 1; t < threads; ++t) h->Add((*partial)[t - 1]);
 }
 
 // True when parameter block j's constraints leave a (near) null direction: the translation or the
@@ -77,10 +77,10 @@ void Assemble(const std::vector<PlaneVoxel>& voxels, const std::vector<Rigid3d>&
 // street (or UTM coordinates) made every scan look rotation-degenerate. The test therefore uses the
 // block re-expressed for rotations about the scan's own position c: with rho = rho_c + [c]x phi,
 // T = [[I, 0], [[c]x, I]] and H_c = T^T H T.
-bool IsDegenerate(const Eigen::MatrixXd& h, size_t j, const Eigen::Vector3d& c, double ratio) {
+bool IsDegenerate(const ScanNormalEquations& h, int j, const Eigen::Vector3d& c, double ratio) {
   Eigen::Matrix<double, 6, 6> t = Eigen::Matrix<double, 6, 6>::Identity();
   t.block<3, 3>(3, 0) = SkewSymmetric(c);
-  const Eigen::Matrix<double, 6, 6> own = h.block<6, 6>(6 * j, 6 * j).selfadjointView<Eigen::Upper>();
+  const Eigen::Matrix<double, 6, 6> own = h.DiagonalBlock(j);
   const Eigen::Matrix<double, 6, 6> local = t.transpose() * own * t;
   for (int part = 0; part < 2; ++part) {
     const Eigen::Matrix3d block = local.block<3, 3>(3 * part, 3 * part);
@@ -114,6 +114,7 @@ std::string LidarBAOptions::Check() const {
   if (min_planes < 1 || min_planes_per_scan < 0) return "min_planes must be >= 1 and min_planes_per_scan >= 0";
   if (!(min_plane_point_fraction >= 0 && min_plane_point_fraction < 1)) return "min_plane_point_fraction must be in [0, 1)";
   if (!(degeneracy_ratio >= 0 && degeneracy_ratio < 1)) return "degeneracy_ratio must be in [0, 1)";
+  if (dense_max_scans < 0) return "dense_max_scans must be >= 0";
   return "";
 }
 
@@ -148,11 +149,10 @@ LidarBAResult SolveLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scan
   std::vector<bool> free(m, true);
   free[0] = false;  // gauge
   Progress progress("lidar ba: outer iterations", sizes.size());
-  // Normal equations (upper triangle) and the solver's storage, reused over every iteration.
-  std::vector<Eigen::MatrixXd> scratch;
+  // Normal equations and the solver's storage, reused over every iteration of a pattern.
+  std::vector<ScanNormalEquations> partial;
   Eigen::VectorXd g;
-  Eigen::MatrixXd h;
-  Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> llt;
+  ScanNormalEquations h;
   for (size_t outer = 0; outer < sizes.size(); ++outer) {
     PlaneVoxelOptions vo = options.voxels;
     vo.root_voxel_size = sizes[outer];
@@ -196,15 +196,16 @@ LidarBAResult SolveLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scan
     };
     update_index();
     if (index.empty()) break;
+    h.SetPattern(voxels, param, static_cast<int>(index.size()), options.dense_max_scans);
     double lambda = 1e-4, nu = 2;
     for (int it = 0; it < options.max_lm_iterations; ++it) {
       double cost;
-      Assemble(voxels, poses, param, static_cast<int>(index.size()), &scratch, &g, &h, &cost);
+      Assemble(voxels, poses, param, &partial, &g, &h, &cost);
       if (it == 0) {
         // Scans the planes leave unconstrained in some direction keep their input pose.
         bool changed = false;
         for (size_t a = 0; a < index.size(); ++a) {
-          if (!IsDegenerate(h, a, poses[index[a]].translation, options.degeneracy_ratio)) continue;
+          if (!IsDegenerate(h, static_cast<int>(a), poses[index[a]].translation, options.degeneracy_ratio)) continue;
           free[index[a]] = false;
           poses[index[a]] = initial[index[a]];
           result.fixed_scans.push_back(index[a]);
@@ -220,11 +221,12 @@ LidarBAResult SolveLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scan
           }
           result.warnings.push_back("lidar ba: " + std::to_string(result.fixed_scans.size()) +
                                     " scans are degenerate (unconstrained in some direction): their input poses kept");
+          h.SetPattern(voxels, param, static_cast<int>(index.size()), options.dense_max_scans);
           it = -1;  // re-assemble for the remaining scans
           continue;
         }
       }
-      const Eigen::VectorXd diagonal = h.diagonal();
+      const Eigen::VectorXd diagonal = h.Diagonal();
       // The exact eigenvalue Hessian can be indefinite away from the optimum, with negative diagonal
       // entries: the damping scales with |diagonal| so that a large lambda always gives a short
       // gradient step (scaling by the signed diagonal left such steps unchanged however large lambda).
@@ -232,13 +234,17 @@ LidarBAResult SolveLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scan
       bool accepted = false;
       for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
         // Damped in place and restored exactly: a copy of a 2400 x 2400 Hessian per attempt was
-        // a fifth of the stage. The blocked Cholesky is far faster than the (unblocked) LDLT, which
-        // takes over where the damped matrix is still indefinite.
-        h.diagonal() = diagonal + lambda * scale;
-        llt.compute(h);
-        const Eigen::VectorXd step = llt.info() == Eigen::Success ? Eigen::VectorXd(-llt.solve(g))
-                                                                   : Eigen::VectorXd(-Eigen::LDLT<Eigen::MatrixXd, Eigen::Upper>(h).solve(g));
-        h.diagonal() = diagonal;
+        // a fifth of the stage.
+        h.SetDiagonal(diagonal + lambda * scale);
+        Eigen::VectorXd step;
+        const bool solved = h.Solve(g, &step);
+        h.SetDiagonal(diagonal);
+        if (!solved) {
+          lambda *= nu;
+          nu *= 2;
+          continue;
+        }
+        step = -step;
         if (step.cwiseAbs().maxCoeff() < options.step_tolerance) {
           it = options.max_lm_iterations;  // converged: no scan would move by more than the tolerance
           accepted = true;
@@ -249,7 +255,7 @@ LidarBAResult SolveLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scan
           trial[index[a]] = Perturb(poses[index[a]], step.segment<6>(6 * a));
         }
         const double new_cost = TotalPlaneCost(voxels, trial);
-        const Eigen::VectorXd h_step = h.selfadjointView<Eigen::Upper>() * step;
+        const Eigen::VectorXd h_step = h.Multiply(step);
         const double predicted = -(g.dot(step) + 0.5 * step.dot(h_step));
         const double rho = predicted > 0 ? (cost - new_cost) / predicted : -1;
         if (rho > 0 && new_cost < cost) {

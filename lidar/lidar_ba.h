@@ -40,6 +40,10 @@ struct LidarBAOptions {
   // A scan whose translation or rotation Hessian block has min/max eigenvalue below this is
   // degenerate (a plane or corridor leaves a direction free) and keeps its input pose.
   double degeneracy_ratio = 1e-3;
+  // Up to this many free scans the normal equations are dense; past it block-sparse (a voxel
+  // couples only the scans that see it), so a long drive costs time and memory linear in its scans
+  // (lidar/scan_normal_equations.h). The crossover: BENCHMARKS.md, "LiDAR BA: dense and sparse".
+  int dense_max_scans = 300;
   std::string Check() const;
 };
 

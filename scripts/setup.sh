@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(
   build-essential cmake pkg-config
-  libeigen3-dev libceres-dev libopencv-dev libpcl-dev libflann-dev
+  libeigen3-dev libceres-dev libsuitesparse-dev libopencv-dev libpcl-dev libflann-dev
   libgtest-dev libgmock-dev libsqlite3-dev sqlite3
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev

@@ -61,7 +61,7 @@ lvba_add_test(point_cloud_format_tests unit point_cloud_formats_test.cc)
 target_link_libraries(point_cloud_format_tests PRIVATE ${PCL_LIBRARIES})
 target_include_directories(point_cloud_format_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(point_cloud_format_tests PRIVATE ${PCL_DEFINITIONS})
-lvba_add_test(lidar_ba_tests unit lidar_ba_test.cc sweep_deskew_test.cc)
+lvba_add_test(lidar_ba_tests unit lidar_ba_test.cc scan_normal_equations_test.cc sweep_deskew_test.cc)
 target_link_libraries(lidar_ba_tests PRIVATE lvba_pipeline)
 lvba_add_test(visual_tests unit direct_solver_test.cc photometric_cost_test.cc photometric_noise_test.cc pose_prior_test.cc
               rig_shots_test.cc)

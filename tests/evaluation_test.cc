@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <nlohmann/json.hpp>
 
@@ -9,6 +10,7 @@
 #include "colmap_io/model_io.h"
 #include "dataset/dataset_loader.h"
 #include "evaluation/evaluator.h"
+#include "evaluation/radiance_map.h"
 #include "lidar/scan_io.h"
 #include "simulator/simulator.h"
 #include "support/simulated_dataset.h"
@@ -219,6 +221,31 @@ TEST_F(Evaluation, DeterministicAndReportHasStableKeys) {
   EXPECT_DOUBLE_EQ(j["protocol"]["voxel_size_m"].get<double>(), 0.05);
   EXPECT_TRUE(j["protocol"]["max_range_m"].is_null());  // no limit
   EXPECT_FALSE(j["protocol"].contains("max_splat_px"));
+}
+
+// The scans are coloured a batch at a time (bounded memory on long drives); the map must not
+// depend on the batch size, nor on the thread count.
+TEST_F(Evaluation, RadianceMapDoesNotDependOnTheBatchOrThreads) {
+  const EvaluationInput input = Truth();
+  RadianceMapOptions whole;
+  whole.batch_scans = 1000;
+  const RadianceMap reference = BuildRadianceMap(*dataset_, input.world_from_lidar, input.world_from_cam, input.exposures,
+                                                 input.evaluated, whole);
+  ASSERT_GT(reference.Size(), 1000u);
+  for (int batch : {1, 3, 32}) {
+    for (int threads : {1, 2}) {
+      RadianceMapOptions o;
+      o.batch_scans = batch;
+      const int previous = omp_get_max_threads();
+      omp_set_num_threads(threads);
+      const RadianceMap map = BuildRadianceMap(*dataset_, input.world_from_lidar, input.world_from_cam, input.exposures,
+                                               input.evaluated, o);
+      omp_set_num_threads(previous);
+      ASSERT_EQ(map.Size(), reference.Size()) << batch << " " << threads;
+      EXPECT_TRUE(map.xyz == reference.xyz) << batch << " " << threads;
+      EXPECT_TRUE(map.radiance == reference.radiance) << batch << " " << threads;
+    }
+  }
 }
 
 TEST_F(Evaluation, ModelPosesAreMatchedByNameAndBadInputIsNamed) {

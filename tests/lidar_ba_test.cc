@@ -158,7 +158,7 @@ TEST(LidarBA, AccuracyDoesNotDependOnWhereTheOriginIs) {
   ASSERT_TRUE(near.optimised);
   const double near_error = frame_to_frame(near.world_from_scan);
   EXPECT_LT(near_error, 0.5 * frame_to_frame(initial));
-  for (const Eigen::Vector3d offset : {Eigen::Vector3d(1000, 0, 0), Eigen::Vector3d(3000, -4000, 30)}) {
+  for (const Eigen::Vector3d& offset : {Eigen::Vector3d(1000, 0, 0), Eigen::Vector3d(3000, -4000, 30)}) {
     std::vector<Rigid3d> far = initial;
     for (Rigid3d& p : far) p.translation += offset;
     const LidarBAResult r = RunLidarBA(scans, far, LidarBAOptions());
@@ -171,6 +171,33 @@ TEST(LidarBA, AccuracyDoesNotDependOnWhereTheOriginIs) {
     }
     EXPECT_LT(worst, 1e-3) << offset.transpose();
   }
+}
+
+// Past LidarBAOptions::dense_max_scans the normal equations are block-sparse: the same steps up to
+// rounding, so the same poses as the dense solve (here forced sparse on a 40-scan street).
+TEST(LidarBA, SparseNormalEquationsGiveTheDenseResult) {
+  testing::TempDir dir;
+  const Dataset d = SimulateStreetScans(dir / "sim", 40, 0.01, 0.05, 5);
+  std::vector<Rigid3d> initial;
+  for (const LidarFrame& f : d.lidar_frames) initial.push_back(f.world_from_lidar);
+  const auto scans = LoadScans(d, 40);
+  const LidarBAResult dense = RunLidarBA(scans, initial, LidarBAOptions());
+  LidarBAOptions sparse_options;
+  sparse_options.dense_max_scans = 0;
+  const LidarBAResult sparse = RunLidarBA(scans, initial, sparse_options);
+  ASSERT_TRUE(dense.optimised);
+  ASSERT_TRUE(sparse.optimised);
+  EXPECT_EQ(sparse.fixed_scans, dense.fixed_scans);
+  EXPECT_NEAR(sparse.final_cost, dense.final_cost, 1e-6 * dense.final_cost);
+  double worst_m = 0, worst_deg = 0;
+  for (size_t j = 0; j < initial.size(); ++j) {
+    worst_m = std::max(worst_m, TranslationDifference(sparse.world_from_scan[j], dense.world_from_scan[j]));
+    worst_deg = std::max(worst_deg, RotationDifferenceDeg(sparse.world_from_scan[j].rotation, dense.world_from_scan[j].rotation));
+  }
+  EXPECT_LT(worst_m, 1e-5);
+  EXPECT_LT(worst_deg, 1e-4);
+  // And the input was far from it: the comparison is of adjusted poses.
+  EXPECT_GT(TranslationDifference(initial.back(), dense.world_from_scan.back()), 0.05);
 }
 
 TEST(LidarBA, RecoversPerturbedSimulatedPoses) {

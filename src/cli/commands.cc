@@ -248,6 +248,9 @@ void AddLidarBA(CLI::App* app) {
   AddOverwriteFlag(cmd, &opt->overwrite);
   cmd->add_option("--root-voxel", opt->stage.ba.voxels.root_voxel_size, "root voxel size (m) of the final iterations")
       ->capture_default_str();
+  cmd->add_option("--dense-max-scans", opt->stage.ba.dense_max_scans,
+                  "up to this many free scans dense normal equations, past it sparse (lidar.dense_max_scans)")
+      ->capture_default_str();
   cmd->callback([opt] {
     const Dataset dataset = LoadFromArgs(&opt->data);
     AtomicDirectory out(opt->out, {"lidar-ba", opt->overwrite, InputsOf(dataset)});

@@ -27,6 +27,9 @@ struct RadianceMapOptions {
   // their colour comes from a handful of pixels.
   double min_range = 0;
   double max_range = 0;
+  // Scans coloured at a time: only their coloured points are held (64 bytes each); the map is the
+  // same for any batch size.
+  int batch_scans = 32;
   std::string Check() const;
 };
 

@@ -38,6 +38,8 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
       {"lidar.min_planes_per_scan", "a scan seeing fewer planes keeps its input pose", &l.ba.min_planes_per_scan},
       {"lidar.min_plane_point_fraction", "fewer plane points than this fraction of all points: unstructured scene, input poses kept",
        &l.ba.min_plane_point_fraction},
+      {"lidar.dense_max_scans", "up to this many free scans the normal equations are dense, past it sparse",
+       &l.ba.dense_max_scans},
       {"lidar.degeneracy_ratio", "Hessian block eigenvalue ratio below which a scan is degenerate", &l.ba.degeneracy_ratio},
       {"lidar.plane_point_spacing", "spacing of the plane points handed to the visual BA (m)", &l.plane_point_spacing},
       {"lidar.visibility_voxel_size", "global visibility voxel map cell (m), Sec. II-C-3a", &l.visibility.voxel_size},
