@@ -41,7 +41,8 @@ void Assemble(const std::vector<PlaneVoxel>& voxels, const std::vector<Rigid3d>&
   const int threads = LoopThreads();
   partial->resize(threads - 1);
   for (ScanNormalEquations& p : *partial) {
-    if (p.Dimension() != dim || p.IsSparse() != h->IsSparse()) p.SharePattern(*h);
+    // A new outer iteration's voxels make a new pattern, often of the same size.
+    if (!p.SharesPatternWith(*h)) p.SharePattern(*h);
   }
   const auto sums_of = [&](int t) { return t == 0 ? h : &(*partial)[t - 1]; };
   std::vector<Eigen::VectorXd> gs(threads, Eigen::VectorXd::Zero(dim));

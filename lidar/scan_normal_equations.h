@@ -32,6 +32,10 @@ class ScanNormalEquations {
   void SharePattern(const ScanNormalEquations& other);
 
   bool IsSparse() const { return pattern_ != nullptr; }
+  // True when `other` has this one's blocks (the same pattern object, or both dense of one size).
+  bool SharesPatternWith(const ScanNormalEquations& other) const {
+    return free_scans_ == other.free_scans_ && pattern_ == other.pattern_;
+  }
   int Dimension() const { return 6 * free_scans_; }
   void SetZero();
   // Block (a, b), a <= b, must be in the pattern (a voxel seen by both scans). Inline: the

@@ -174,10 +174,11 @@ TEST(LidarBA, AccuracyDoesNotDependOnWhereTheOriginIs) {
 }
 
 // Past LidarBAOptions::dense_max_scans the normal equations are block-sparse: the same steps up to
-// rounding, so the same poses as the dense solve (here forced sparse on a 40-scan street).
+// rounding, so the same poses as the dense solve (here forced sparse on a 100-scan street, longer
+// than twice the 40 m range, so that the band and its envelope change between outer iterations).
 TEST(LidarBA, SparseNormalEquationsGiveTheDenseResult) {
   testing::TempDir dir;
-  const Dataset d = SimulateStreetScans(dir / "sim", 40, 0.01, 0.05, 5);
+  const Dataset d = SimulateStreetScans(dir / "sim", 100, 0.002, 0.01, 5);
   std::vector<Rigid3d> initial;
   for (const LidarFrame& f : d.lidar_frames) initial.push_back(f.world_from_lidar);
   const auto scans = LoadScans(d, 40);
@@ -188,7 +189,9 @@ TEST(LidarBA, SparseNormalEquationsGiveTheDenseResult) {
   ASSERT_TRUE(dense.optimised);
   ASSERT_TRUE(sparse.optimised);
   EXPECT_EQ(sparse.fixed_scans, dense.fixed_scans);
-  EXPECT_NEAR(sparse.final_cost, dense.final_cost, 1e-6 * dense.final_cost);
+  // Rounding apart, the same steps: the same accepted steps, the same cost.
+  EXPECT_EQ(sparse.lm_iterations, dense.lm_iterations);
+  EXPECT_NEAR(sparse.final_cost, dense.final_cost, 1e-9 * dense.final_cost);
   double worst_m = 0, worst_deg = 0;
   for (size_t j = 0; j < initial.size(); ++j) {
     worst_m = std::max(worst_m, TranslationDifference(sparse.world_from_scan[j], dense.world_from_scan[j]));

@@ -108,5 +108,27 @@ TEST(ScanNormalEquations, SparseFormIsTheDenseOne) {
   EXPECT_LT((full * sparse_x - full * x).norm(), 1e-8 * (full * x).norm());
 }
 
+// The LiDAR BA keeps per-thread partial sums between iterations and re-shares the pattern only when
+// it changed: a new outer iteration's voxels give a new pattern of the same size, whose blocks lie
+// elsewhere (an 800-scan drive crashed on the old pattern's indices).
+TEST(ScanNormalEquations, ANewPatternOfTheSameSizeIsNotShared) {
+  std::vector<int> param;
+  int free_scans = 0;
+  std::vector<PlaneVoxel> voxels = BandedVoxels(40, &param, &free_scans);
+  ScanNormalEquations h, partial;
+  h.SetPattern(voxels, param, free_scans, 0);
+  partial.SharePattern(h);
+  EXPECT_TRUE(partial.SharesPatternWith(h));
+  voxels.resize(voxels.size() / 2);  // fewer couplings, the same scans
+  h.SetPattern(voxels, param, free_scans, 0);
+  EXPECT_EQ(partial.Dimension(), h.Dimension());
+  EXPECT_FALSE(partial.SharesPatternWith(h));
+  // Dense ones of one size share their (implicit) pattern.
+  ScanNormalEquations a, b;
+  a.SetPattern(voxels, param, free_scans, free_scans);
+  b.SharePattern(a);
+  EXPECT_TRUE(b.SharesPatternWith(a));
+}
+
 }  // namespace
 }  // namespace lvba
