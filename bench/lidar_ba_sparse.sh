@@ -20,7 +20,7 @@ measure() {  # label, command...
   read -r wall kb < "$out/time"
   printf "%s: wall %.1f s (%.3f s/scan), peak RSS %d MiB, LM steps %s, %s\n" "$label" "$wall" \
     "$(echo "$wall / $n" | bc -l)" "$((kb / 1024))" "$(jq .lidar_ba.lm_iterations "$out/ba/report.json")" \
-    "$(grep lidar-ba: "$out/log" | sed 's/ -> .*//')"
+    "$(grep lidar-ba: "$out/log" | sed 's/ plane points -> .*/ plane points/')"
 }
 for n in "${sizes[@]}"; do
   ./build/lvba simulate --out "$out/sim" --frames "$n" --width 64 --height 48 --lidar spinning32 \

@@ -43,7 +43,7 @@ struct LidarBAOptions {
   // Up to this many free scans the normal equations are dense; past it block-sparse (a voxel
   // couples only the scans that see it), so a long drive costs time and memory linear in its scans
   // (lidar/scan_normal_equations.h). The crossover: BENCHMARKS.md, "LiDAR BA: dense and sparse".
-  int dense_max_scans = 300;
+  int dense_max_scans = 500;
   std::string Check() const;
 };
 

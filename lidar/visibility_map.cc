@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "geometry/voxel_key.h"
 #include "util/nearest_in_time.h"
 
 namespace lvba {
@@ -18,7 +19,7 @@ std::string VisibilityMapOptions::Check() const {
 
 uint64_t VisibilityMap::KeyOf(const Eigen::Vector3d& p) const {
   // 21 bits per axis (+-1 million voxels): ample for any recording at decimetre voxels.
-  auto axis = [&](double v) { return uint64_t(int64_t(std::floor(v / voxel_size_)) + (1 << 20)) & 0x1fffff; };
+  auto axis = [&](double v) { return uint64_t(VoxelIndexOf(v, voxel_size_) + (1 << 20)) & 0x1fffff; };
   return axis(p.x()) | (axis(p.y()) << 21) | (axis(p.z()) << 42);
 }
 

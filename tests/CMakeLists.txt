@@ -18,12 +18,26 @@ target_link_libraries(lvba_test_pipeline_support PUBLIC lvba_test_support lvba_p
 # One executable per area keeps link time low on 2 cores. `label` is the executable's ctest label:
 # unit (no data, no binaries, seconds each: `scripts/test.sh --quick`), integration (whole runs,
 # the CLI, scripts, the real colmap binary) or data (the shared KITTI drive).
+# Each test has a TIMEOUT that catches a hang, not a slow machine: about ten times the slowest
+# test of its label on 2 cores (unit 14 s, integration and data 139 s: build/Testing/Temporary/
+# CTestCostData.txt), and five times that under the sanitizers (their slowest test, the 60-frame
+# loop, took 3125 s).
+if(LVBA_SANITIZE)
+  set(LVBA_TEST_TIMEOUT_FACTOR 5)
+else()
+  set(LVBA_TEST_TIMEOUT_FACTOR 1)
+endif()
 function(lvba_add_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE lvba_test_support lvba_colmap_io lvba_dataset lvba_lidar
                         lvba_image lvba_simulator lvba_evaluation nlohmann_json::nlohmann_json SQLite::SQLite3
                         GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+  if(label STREQUAL "unit")
+    math(EXPR timeout "300 * ${LVBA_TEST_TIMEOUT_FACTOR}")
+  else()
+    math(EXPR timeout "1500 * ${LVBA_TEST_TIMEOUT_FACTOR}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} TIMEOUT ${timeout})
 endfunction()
 
 # The fuzz targets' bodies: run by libFuzzer (tests/fuzz, LVBA_FUZZ=ON) and, on seeds, regression

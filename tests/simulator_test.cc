@@ -190,6 +190,39 @@ TEST(Simulator, InitialPosesCarryTheRequestedErrors) {
   }
 }
 
+// The LiDAR drift is an odometry error per frame-to-frame step, the same everywhere along the
+// drive. Composed about the world origin it grew with the distance from it (0.05 deg moved a scan
+// 450 m out by 0.4 m per frame), and long drives fell apart on their input, not on the method.
+TEST(Simulator, DriftPerFrameDoesNotGrowAlongTheDrive) {
+  TempDir dir;
+  SimulatorOptions o = SmallOptions();
+  o.frames = 400;
+  o.width = 16, o.height = 16;
+  o.pose_noise_m = 0, o.pose_noise_deg = 0;
+  o.lidar_drift_m = 0.01, o.lidar_drift_deg = 0.05;
+  Simulate(o, dir / "sim");
+  DatasetLoadOptions load;
+  load.select_keyframes = false;
+  load.validate_images = false;
+  const Dataset d = LoadDataset(dir / "sim", load);
+  const auto& gt = d.ground_truth->world_from_lidar;
+  // Median error of the input's frame-to-frame motion over frames [first, first + 50).
+  auto step_error = [&](size_t first) {
+    std::vector<double> e;
+    for (size_t j = first + 1; j < first + 50; ++j) {
+      const Rigid3d input = d.lidar_frames[j - 1].world_from_lidar.Inverse() * d.lidar_frames[j].world_from_lidar;
+      e.push_back(TranslationDifference(input, gt[j - 1].Inverse() * gt[j]));
+    }
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    return e[e.size() / 2];
+  };
+  ASSERT_GT(gt.back().translation.norm(), 150.0);  // far enough out for the lever arm to show
+  const double near = step_error(0), far = step_error(350);
+  EXPECT_GT(near, 0.004);  // the drift is there
+  EXPECT_LT(near, 0.03);
+  EXPECT_LT(far, 1.5 * near) << "near the start " << near << " m, 150+ m out " << far << " m";
+}
+
 TEST(Simulator, TimeOffsetDelaysInitialCameraPosesAlongTheDrive) {
   TempDir dir;
   SimulatorOptions o = SmallOptions();

@@ -56,6 +56,8 @@ RenderedImage RenderRadianceMap(const RadianceMap& map, const Camera& camera, co
       continue;
     }
     const double half = std::clamp(0.5 * focal * options.voxel_size / pc.z(), 0.5, options.max_splat_half_size);
+    // Off the image (or not finite): nothing to draw, and the casts below would be undefined.
+    if (!(px.x() + half >= 0 && px.x() - half < w && px.y() + half >= 0 && px.y() - half < h)) continue;
     const int x0 = std::max(0, static_cast<int>(std::floor(px.x() - half)));
     const int x1 = std::min(w - 1, static_cast<int>(std::ceil(px.x() + half)) - 1);
     const int y0 = std::max(0, static_cast<int>(std::floor(px.y() - half)));

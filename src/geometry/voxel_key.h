@@ -16,15 +16,27 @@ struct VoxelKey {
   bool operator<(const VoxelKey& o) const { return std::tie(x, y, z) < std::tie(o.x, o.y, o.z); }
 };
 
+// In unsigned arithmetic: the same values as the signed products wherever those did not overflow,
+// and defined where they would (a scan of random bytes holds coordinates near 1e38).
 struct VoxelKeyHash {
   size_t operator()(const VoxelKey& k) const {
-    return static_cast<size_t>(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+    return static_cast<size_t>(static_cast<uint64_t>(k.x) * 73856093ull ^ static_cast<uint64_t>(k.y) * 19349663ull ^
+                               static_cast<uint64_t>(k.z) * 83492791ull);
   }
 };
 
+// Coordinates beyond +-2^62 voxels (and NaN, at the low end) are clamped: casting them to int64
+// is undefined. No real map comes near (2^62 voxels of 1 mm are 4.6e12 km).
+inline int64_t VoxelIndexOf(double coordinate, double size) {
+  constexpr double kLimit = 4611686018427387904.0;  // 2^62
+  const double v = std::floor(coordinate / size);
+  if (!(v > -kLimit)) return static_cast<int64_t>(-kLimit);
+  if (!(v < kLimit)) return static_cast<int64_t>(kLimit);
+  return static_cast<int64_t>(v);
+}
+
 inline VoxelKey VoxelKeyOf(const Eigen::Vector3d& p, double size) {
-  return {static_cast<int64_t>(std::floor(p.x() / size)), static_cast<int64_t>(std::floor(p.y() / size)),
-          static_cast<int64_t>(std::floor(p.z() / size))};
+  return {VoxelIndexOf(p.x(), size), VoxelIndexOf(p.y(), size), VoxelIndexOf(p.z(), size)};
 }
 
 }  // namespace lvba

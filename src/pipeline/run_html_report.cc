@@ -80,6 +80,27 @@ std::vector<double> PsnrPerImage(const std::optional<EvaluationResult>& r) {
   return v;
 }
 
+// A chunked run's overlaps along the drive: a chunk past the limit is where the merged map has a
+// seam. Empty for a run without chunks.
+std::string ChunkOverlapSection(const RunResult& r) {
+  if (r.chunk_overlaps.empty()) return "";
+  std::ostringstream s;
+  std::vector<double> mm, limit;
+  s << "<h2>Chunk overlaps</h2><p>Each chunk's disagreement with the chunk before it in their shared frames, after "
+       "the alignment (median). Past the limit the run is degraded.</p>\n"
+    << "<table><tr><th>chunk</th><th>first frame</th><th>translation (mm)</th><th>rotation (deg)</th><th></th></tr>\n";
+  for (size_t k = 0; k < r.chunk_overlaps.size(); ++k) {
+    const RunResult::ChunkOverlap& o = r.chunk_overlaps[k];
+    mm.push_back(1000 * o.translation_m);
+    limit.push_back(1000 * r.chunk_overlap_limits.max_translation_m);
+    s << "<tr><td>" << k + 1 << "</td><td>" << o.first_frame << "</td><td>" << Number(1000 * o.translation_m, 2)
+      << "</td><td>" << Number(o.rotation_deg, 4) << "</td><td>"
+      << (r.chunk_overlap_limits.Within(o.translation_m, o.rotation_deg) ? "" : "past the limit") << "</td></tr>\n";
+  }
+  s << "</table>\n" << LineChart("overlap disagreement (mm)", {{"limit", limit}, {"chunks", mm}}, "chunk") << "\n";
+  return s.str();
+}
+
 }  // namespace
 
 void WriteHtmlReport(const std::string& path, const RunResult& r, const std::string& title,
@@ -131,22 +152,7 @@ void WriteHtmlReport(const std::string& path, const RunResult& r, const std::str
                                {"final", PsnrPerImage(r.final)}})
     << "\n<h2>Relative exposure time</h2>\n"
     << LineChart("eps (first frame 1)", {{"estimated", r.exposures}}) << "\n";
-  if (!r.chunk_overlaps.empty()) {
-    // Along the drive: a chunk past the limit is where the merged map has a seam.
-    std::vector<double> mm, limit;
-    s << "<h2>Chunk overlaps</h2><p>Each chunk's disagreement with the chunk before it in their shared frames, after "
-         "the alignment (median). Past the limit the run is degraded.</p>\n"
-      << "<table><tr><th>chunk</th><th>first frame</th><th>translation (mm)</th><th>rotation (deg)</th><th></th></tr>\n";
-    for (size_t k = 0; k < r.chunk_overlaps.size(); ++k) {
-      const RunResult::ChunkOverlap& o = r.chunk_overlaps[k];
-      mm.push_back(1000 * o.translation_m);
-      limit.push_back(1000 * r.chunk_overlap_limits.max_translation_m);
-      s << "<tr><td>" << k + 1 << "</td><td>" << o.first_frame << "</td><td>" << Number(1000 * o.translation_m, 2)
-        << "</td><td>" << Number(o.rotation_deg, 4) << "</td><td>"
-        << (r.chunk_overlap_limits.Within(o.translation_m, o.rotation_deg) ? "" : "past the limit") << "</td></tr>\n";
-    }
-    s << "</table>\n" << LineChart("overlap disagreement (mm)", {{"limit", limit}, {"chunks", mm}}, "chunk") << "\n";
-  }
+  s << ChunkOverlapSection(r);
   if (!panels.empty()) {
     s << "<h2>Rendered map | raw image | error x4</h2><p>Magenta: no map point. Top of each pair: input poses; "
          "bottom: final poses and exposures.</p>\n";

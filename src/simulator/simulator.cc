@@ -184,14 +184,25 @@ SimulationSummary Simulate(const SimulatorOptions& options, const std::string& o
     }
   }
 
-  Rigid3d drift;
+  // The input's world correction at the current frame: input pose = drift * true pose.
+  Rigid3d drift, previous_truth;
   SimulationSummary summary;
   Progress progress("simulate", options.frames);
   for (int i = 0; i < options.frames; ++i) {
     const double t_lidar = i * dt;
     const double t_cam = t_lidar + 0.2 * dt;  // the camera fires a little after the LiDAR frame starts
     const Rigid3d world_from_lidar = trajectory.WorldFromBody(t_lidar);
-    if (i > 0) drift = drift * RandomPoseError(&rng, options.lidar_drift_m, options.lidar_drift_deg, true);
+    if (i > 0) {
+      // Odometry drift: each frame-to-frame step off by a small error in the scanner's frame, as a
+      // front-end's is. Composed in the world frame instead, the error turned every later frame
+      // about the world origin: 0.05 deg moved a scan 450 m out by 0.4 m per frame, and the long
+      // drives' chunks past frame 700 fell apart on that (docs/long_recordings.md).
+      const Rigid3d previous_input = drift * previous_truth;
+      const Rigid3d input = previous_input * (previous_truth.Inverse() * world_from_lidar) *
+                            RandomPoseError(&rng, options.lidar_drift_m, options.lidar_drift_deg, true);
+      drift = input * world_from_lidar.Inverse();
+    }
+    previous_truth = world_from_lidar;
 
     const std::string scan_path = root + "/lidar/scans/" + FrameName(i, ".bin");
     const Scan scan = CastScan(scene, options.lidar, world_from_lidar, options.seed, i);

@@ -8,7 +8,8 @@
 //   scans      instantaneous (no motion distortion), range noise along the beam, intensity from
 //              the surface albedo; written as KITTI .bin in the LiDAR frame
 //   exposure   a random walk of log-exposure per frame, clamped to exposure_range
-//   lidar_drift      random walk per frame applied to LiDAR and camera poses together
+//   lidar_drift      error per frame-to-frame step in the scanner frame (odometry drift), applied
+//                    to LiDAR and camera poses together
 //   pose_noise       independent error per camera pose (in the camera frame)
 //   extrinsic_error  rig.yaml's lidar_from_cam is off by this; initial camera poses use it
 //   cameras    mono, stereo or surround rig (below); images of several cameras in CAMERA/ folders

@@ -102,8 +102,11 @@ Eigen::Vector3f Texture::Lookup(double s, double t) const {
   const double x = s / texel_size_ - 0.5, y = t / texel_size_ - 0.5;
   const double fx0 = std::floor(x), fy0 = std::floor(y);
   const float ax = static_cast<float>(x - fx0), ay = static_cast<float>(y - fy0);
+  // One wrap per axis (the modulo of a 64-bit value was a sixth of the simulator's time); the
+  // next texel is the wrapped one's neighbour.
   auto wrap = [&](double i) { return static_cast<int>(((static_cast<long long>(i) % size_) + size_) % size_); };
-  const int x0 = wrap(fx0), x1 = wrap(fx0 + 1), y0 = wrap(fy0), y1 = wrap(fy0 + 1);
+  const int x0 = wrap(fx0), y0 = wrap(fy0);
+  const int x1 = x0 + 1 == size_ ? 0 : x0 + 1, y1 = y0 + 1 == size_ ? 0 : y0 + 1;
   const Eigen::Vector3f& a = texels_[size_t(y0) * size_ + x0];
   const Eigen::Vector3f& b = texels_[size_t(y0) * size_ + x1];
   const Eigen::Vector3f& c = texels_[size_t(y1) * size_ + x0];
