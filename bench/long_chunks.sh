@@ -18,9 +18,18 @@ if [ ! -d "$sim" ]; then
   printf "simulate %d frames: %.0f s, %d MiB\n" "$frames" "$wall" "$((kb / 1024))"
 fi
 rm -rf "$out/chunked"
+# Exit 3 (degraded: a chunk past the overlap limit, say) still gives every output: report it.
+set +e
 /usr/bin/time -f "%e %M" -o "$out/chunked.time" bash scripts/chunks_parallel.sh "$sim" "$out/chunked" "$chunk" "$overlap" "$jobs" \
   --no-keyframes > "$out/chunked.log" 2>&1
-read -r wall kb < "$out/chunked.time"
+rc=$?
+set -e
+if [ $rc -eq 3 ]; then
+  echo "degraded (exit 3):"; jq -r '.degraded[]' "$out/chunked/merged/report.json"
+elif [ $rc -ne 0 ]; then
+  echo "the chunked run failed (exit $rc): $out/chunked.log"; exit $rc
+fi
+read -r wall kb < <(tail -n 1 "$out/chunked.time")
 largest=$(cat "$out"/chunked/plan/run_*/report.json "$out/chunked/merged/report.json" | jq -s 'map(.peak_rss_mib) | max')
 printf "chunks_parallel.sh, %d frames in chunks of %d (overlap %d), %d jobs: %.0f s wall, largest process %s MiB\n" \
   "$frames" "$chunk" "$overlap" "$jobs" "$wall" "$largest"
