@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <random>
 
 #include "geometry/rigid3.h"
 #include "geometry/timed_pose.h"
 #include "geometry/twist.h"
+#include "geometry/voxel_key.h"
 #include "support/temp_dir.h"
 #include "util/error.h"
 
@@ -100,6 +102,23 @@ TEST(Twist, ConstantVelocityTurnIsInterpolatedExactly) {
   // On a straight path the screw is the straight segment.
   const Rigid3d c(a.rotation, a.translation + a.rotation * Eigen::Vector3d(0, 0, 1));
   EXPECT_LT((InterpolateConstantTwist(a, c, 0.25).translation - InterpolateRigid3d(a, c, 0.25).translation).norm(), 1e-12);
+}
+
+// A scan of random bytes holds coordinates near 1e38 (and NaN): their voxel index is clamped
+// instead of an undefined float-to-int64 cast, and their hash is defined (under UBSan the fault
+// matrix ended on the signed overflow). Ordinary coordinates keep their keys and hashes.
+TEST(VoxelKey, HugeAndNonFiniteCoordinatesAreClampedAndHashed) {
+  const VoxelKey huge = VoxelKeyOf(Eigen::Vector3d(1e38, -1e38, std::nan("")), 0.05);
+  EXPECT_EQ(huge.x, int64_t(1) << 62);
+  EXPECT_EQ(huge.y, -(int64_t(1) << 62));
+  EXPECT_EQ(huge.z, -(int64_t(1) << 62));
+  EXPECT_NE(VoxelKeyHash()(huge), VoxelKeyHash()(VoxelKey{}));
+  const VoxelKey near = VoxelKeyOf(Eigen::Vector3d(1.26, -0.01, 0), 0.05);
+  EXPECT_EQ(near.x, 25);
+  EXPECT_EQ(near.y, -1);
+  EXPECT_EQ(near.z, 0);
+  // The signed formula's value where it did not overflow.
+  EXPECT_EQ(VoxelKeyHash()(near), static_cast<size_t>(25LL * 73856093LL ^ -1LL * 19349663LL ^ 0LL * 83492791LL));
 }
 
 TEST(TimedPose, TumLineRoundTripIsExact) {
