@@ -200,11 +200,7 @@ TEST(Simulator, DriftPerFrameDoesNotGrowAlongTheDrive) {
   o.width = 16, o.height = 16;
   o.pose_noise_m = 0, o.pose_noise_deg = 0;
   o.lidar_drift_m = 0.01, o.lidar_drift_deg = 0.05;
-  Simulate(o, dir / "sim");
-  DatasetLoadOptions load;
-  load.select_keyframes = false;
-  load.validate_images = false;
-  const Dataset d = LoadDataset(dir / "sim", load);
+  const Dataset d = testing::SimulateAndLoadAllFrames(o, dir / "sim");
   const auto& gt = d.ground_truth->world_from_lidar;
   // Median error of the input's frame-to-frame motion over frames [first, first + 50).
   auto step_error = [&](size_t first) {
