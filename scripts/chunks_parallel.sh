@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
 # A long recording on one machine with GNU parallel: plan the chunks, run each as its own
-# `lvba run --images` job (JOBS at a time, the cores shared out among them), merge. The same as
+# `lvba run --images` job (JOBS at a time, the cores shared out among them), then the hierarchical
+# LiDAR BA's nodes level by level (`lvba hierarchy-node`), merge. The same as
 # `lvba run --chunk N --overlap M --jobs JOBS`, with the jobs handed to parallel (which can also
 # spread them over machines with --sshlogin; the plan and dataset paths must then be shared).
 #
 # Usage: scripts/chunks_parallel.sh DATASET OUT CHUNK OVERLAP JOBS [lvba run options for every chunk]
 #   e.g. scripts/chunks_parallel.sh ../shared/data/kitti_raw/2011_09_26/2011_09_26_drive_0009_sync \
 #        /tmp/k 20 5 2 --config examples/kitti_raw/config.yaml
-# Writes OUT/plan/ (chunk lists, run_NNN/ and run_NNN.log per chunk) and OUT/merged/ (the outputs
+# Writes OUT/plan/ (chunk lists, run_NNN/ and run_NNN.log per chunk, hierarchy/) and OUT/merged/ (the outputs
 # of one run). Exit code: that of lvba merge-chunks (3 when a chunk was degraded), 1 when a chunk
 # failed.
 set -euo pipefail
 if [ $# -lt 5 ]; then
-  sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 dataset=$1 out=$2 chunk=$3 overlap=$4 jobs=$5
@@ -44,4 +45,16 @@ ls "$plan"/chunk_*.images | parallel --jobs "$jobs" --halt now,fail=1 \
      --no-keyframes --no-eval --no-trainer-outputs --quiet --threads $threads --out \"\$run\" $* > \"\$run.log\" 2>&1; rc=\$?; \
      [ \$rc -eq 0 ] || [ \$rc -eq 3 ] || { tail -n 3 \"\$run.log\"; exit 1; }" \
   || { echo "chunks_parallel: a chunk failed (logs in $plan/run_*.log)"; exit 1; }
+# The hierarchical LiDAR BA, level by level: each level's nodes as jobs, the dataset and options the
+# chunks' own (merge-chunks would run any node left, but on its own thread count).
+level=0
+for nodes in $("$lvba" hierarchy-node --levels --plan "$plan" --dataset "$abs_dataset" "$@"); do
+  level=$((level + 1))
+  mkdir -p "$plan/hierarchy"
+  seq 0 $((nodes - 1)) | parallel --jobs "$jobs" --halt now,fail=1 \
+    "log=\"$plan/hierarchy/level_${level}_node_\$(printf %03d {}).log\"; \"$lvba\" hierarchy-node --level $level --node {} \
+       --plan \"$plan\" --dataset \"$abs_dataset\" --format $format --images \"$plan/all.images\" --no-keyframes \
+       --quiet --threads $threads $* > \"\$log\" 2>&1 || { tail -n 3 \"\$log\"; exit 1; }" \
+    || { echo "chunks_parallel: a hierarchy node of level $level failed (logs in $plan/hierarchy/)"; exit 1; }
+done
 "$lvba" merge-chunks --plan "$plan" --out "$out/merged" --quiet "${config_args[@]}" "${dataset_args[@]}"

@@ -109,6 +109,8 @@ add_library(lvba_pipeline
   pipeline/run_steps.cc
   pipeline/chunk_plan.cc
   pipeline/chunk_merge.cc
+  pipeline/chunk_hierarchy.cc
+  pipeline/chunk_extrinsic.cc
   pipeline/chunked_run.cc
   pipeline/visual_stage.cc
   pipeline/alignment_stage.cc

@@ -1,5 +1,5 @@
-// Long recordings as overlapping chunks: the plan, the merge rules (alignment through
-// the overlap, ownership, exposure re-anchoring), `lvba run --chunk`, and the same jobs run by
+// Long recordings as overlapping chunks: the plan, the merge rules (the hierarchy's placement or
+// the overlap chain, ownership, exposure re-anchoring), `lvba run --chunk`, and the same jobs run by
 // GNU parallel (scripts/chunks_parallel.sh) and as Slurm array tasks (scripts/slurm/, run by hand
 // with SLURM_ARRAY_TASK_ID), which must all give the same result.
 
@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "colmap_io/model_io.h"
+#include "pipeline/chunk_hierarchy.h"
 #include "pipeline/chunk_plan.h"
 #include "support/run_command.h"
 #include "support/temp_dir.h"
@@ -126,6 +127,37 @@ TEST(ChunkPlan, WrittenPlanReadsBackAndBadPlansNameTheFile) {
   EXPECT_THROW(ReadChunkPlan(dir / "nowhere"), IoError);
 }
 
+TEST(ChunkHierarchy, LevelsShrinkByTheWindowToOneTop) {
+  HierarchyOptions o;  // window 10, top 20
+  EXPECT_TRUE(PlanHierarchy(1, o).empty());
+  HierarchyLevels l = PlanHierarchy(11, o);  // a 1,000-frame drive in chunks of 100: one top
+  ASSERT_EQ(l.size(), 1u);
+  EXPECT_EQ(l[0], (std::vector<std::pair<size_t, size_t>>{{0, 11}}));
+  l = PlanHierarchy(111, o);  // 10,000 frames: 11 windows (the last folded into the one before), then the top
+  ASSERT_EQ(l.size(), 2u);
+  ASSERT_EQ(l[0].size(), 11u);
+  EXPECT_EQ(l[0].front(), (std::pair<size_t, size_t>{0, 10}));
+  EXPECT_EQ(l[0].back(), (std::pair<size_t, size_t>{100, 111}));
+  EXPECT_EQ(l[1], (std::vector<std::pair<size_t, size_t>>{{0, 11}}));
+  o.window = 4, o.max_top = 3;
+  l = PlanHierarchy(50, o);  // 50 -> 13 -> 3 -> 1
+  ASSERT_EQ(l.size(), 3u);
+  EXPECT_EQ(l[0].size(), 13u);
+  EXPECT_EQ(l[0].back(), (std::pair<size_t, size_t>{48, 50}));  // 2 of 4 is half a window: kept
+  EXPECT_EQ(l[1].size(), 3u);
+  EXPECT_EQ(l[1].back(), (std::pair<size_t, size_t>{8, 13}));  // 1 of 4 is less than half: folded
+  // Every level covers the one below once, in order.
+  for (size_t level = 0; level < l.size(); ++level) {
+    const size_t below = level == 0 ? 50 : l[level - 1].size();
+    EXPECT_EQ(l[level].front().first, 0u);
+    EXPECT_EQ(l[level].back().second, below);
+    for (size_t i = 1; i < l[level].size(); ++i) EXPECT_EQ(l[level][i].first, l[level][i - 1].second);
+  }
+  EXPECT_EQ(l[2].size(), 1u);
+  o.window = 1;
+  EXPECT_NE(o.Check(), "");
+}
+
 // One simulated 20-frame recording, run in three chunks of 10 with 4 shared frames.
 class ChunkedRun : public ::testing::Test {
  protected:
@@ -219,10 +251,76 @@ TEST_F(ChunkedRun, GnuParallelAndSlurmTasksGiveTheSameResult) {
                                        " SLURM_CPUS_PER_TASK=1 bash " + kSource + "/scripts/slurm/chunk_job.sbatch " + plan);
     ASSERT_EQ(t.exit_code, 0) << t.output;
   }
+  // Three chunks are one level of one node, the top: its array of one task.
+  const auto levels = testing::RunCommand(kLvba + " hierarchy-node --levels --plan " + plan + " --dataset " + Sim());
+  ASSERT_EQ(levels.exit_code, 0) << levels.output;
+  EXPECT_EQ(levels.output, "1\n");
+  const auto h = testing::RunCommand(env + "SLURM_ARRAY_TASK_ID=0 SLURM_CPUS_PER_TASK=1 bash " + kSource +
+                                     "/scripts/slurm/hierarchy_job.sbatch " + plan + " 1");
+  ASSERT_EQ(h.exit_code, 0) << h.output;
+  EXPECT_TRUE(fs::exists(plan + "/hierarchy/level_1_node_000.done"));
   const auto m = testing::RunCommand(env + "SLURM_CPUS_PER_TASK=2 bash " + kSource + "/scripts/slurm/merge_job.sbatch " +
                                      plan + " " + (*dir_ / "slurm/merged"));
   ASSERT_EQ(m.exit_code, 0) << m.output;
   EXPECT_EQ(Slurp(*dir_ / "slurm/merged/poses/camera_poses.txt"), expected);
+  EXPECT_EQ(Report("slurm/merged")["hierarchy"]["nodes_kept"], 1);  // the task's node, not run again
+}
+
+// The hierarchy places the chunks by their LiDAR: one level here (three chunks), two with a
+// window of two. Either is as close to the truth as the chain of overlaps; a node whose marker is
+// gone runs again and only it; a damaged keyframe is named.
+TEST_F(ChunkedRun, TheHierarchyPlacesEveryChunkAndResumesByNode) {
+  ASSERT_EQ(Chunked().exit_code, 0) << Chunked().output;
+  const nlohmann::json one = Report("chunked");
+  EXPECT_EQ(one["chunk_alignment"], "hierarchical LiDAR BA");
+  EXPECT_EQ(one["hierarchy"]["levels"], 1);
+  EXPECT_EQ(one["hierarchy"]["nodes_run"], 1);
+  for (const char* file : {"poses", "bin", "done", "log"}) {
+    EXPECT_TRUE(fs::exists(*dir_ / "chunked/chunks/hierarchy/level_1_node_000." + file)) << file;
+  }
+  testing::TempDir dir;
+  const std::string plan = dir / "plan";
+  fs::copy(*dir_ / "chunked/chunks", plan, fs::copy_options::recursive);
+  std::ofstream(dir / "two.yaml") << "chunks:\n  hierarchy_window: 2\n  hierarchy_top: 2\n";
+  std::ofstream(dir / "chain.yaml") << "chunks:\n  hierarchy: false\n";
+  const std::string merge = kLvba + " merge-chunks --plan " + plan + " --quiet --threads 2";
+  const auto two = testing::RunCommand(merge + " --config " + dir / "two.yaml --out " + dir / "two");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  const auto chain = testing::RunCommand(merge + " --config " + dir / "chain.yaml --out " + dir / "chain");
+  ASSERT_EQ(chain.exit_code, 0) << chain.output;
+  const nlohmann::json r2 = nlohmann::json::parse(Slurp(dir / "two/report.json"));
+  const nlohmann::json rc = nlohmann::json::parse(Slurp(dir / "chain/report.json"));
+  EXPECT_EQ(r2["hierarchy"]["levels"], 2);
+  EXPECT_EQ(r2["hierarchy"]["nodes_run"], 3);  // windows [0, 2) and [2, 3), then the top
+  EXPECT_EQ(rc["chunk_alignment"], "overlap chain");
+  const auto camera_error = [](const nlohmann::json& r) {
+    return r["evaluations"]["final"]["pose_errors"]["translation_m"]["raw"]["median"].get<double>();
+  };
+  EXPECT_LT(camera_error(one), 0.01);
+  EXPECT_LT(camera_error(r2), 0.01);
+  EXPECT_LE(camera_error(one), camera_error(rc) + 0.001);
+  EXPECT_LE(camera_error(r2), camera_error(rc) + 0.001);
+  for (const nlohmann::json* r : {&one, &r2}) {
+    for (size_t k = 1; k < 3; ++k) EXPECT_LT((*r)["chunks"][k]["overlap_translation_m"].get<double>(), 0.01) << k;
+  }
+
+  // The top's marker gone: it alone runs again, to the same result.
+  fs::remove(plan + "/hierarchy/level_2_node_000.done");
+  const auto resumed = testing::RunCommand(merge + " --config " + dir / "two.yaml --out " + dir / "resumed");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  const nlohmann::json rr = nlohmann::json::parse(Slurp(dir / "resumed/report.json"));
+  EXPECT_EQ(rr["hierarchy"]["nodes_run"], 1);
+  EXPECT_EQ(rr["hierarchy"]["nodes_kept"], 2);
+  EXPECT_EQ(Slurp(dir / "resumed/poses/lidar_poses.txt"), Slurp(dir / "two/poses/lidar_poses.txt"));
+
+  // A keyframe cut short, read by the level above: named, nothing written.
+  const std::string keyframe = plan + "/hierarchy/level_1_node_001.bin";
+  fs::resize_file(keyframe, fs::file_size(keyframe) - 3);
+  fs::remove(plan + "/hierarchy/level_2_node_000.done");
+  const auto damaged = testing::RunCommand(merge + " --config " + dir / "two.yaml --out " + dir / "damaged");
+  EXPECT_EQ(damaged.exit_code, 1) << damaged.output;
+  EXPECT_NE(damaged.output.find("level_1_node_001.bin: KITTI .bin size"), std::string::npos) << damaged.output;
+  EXPECT_FALSE(fs::exists(dir / "damaged"));
 }
 
 // A chunked run killed (SIGKILL, the whole process group) once its first chunk is done: the next

@@ -109,15 +109,17 @@ TEST_F(SlurmCluster, SubmittedChunksAndMergeGiveTheChunkedRunsResult) {
   const auto sim = testing::RunCommand(kLvba + " simulate --out " + d + "/sim --frames 20 --width 240 --height 180 "
                                        "--pose-noise 0.05,0.5 --seed 3");
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  // Two levels of the hierarchy (windows of two chunks, then the top), as an array each.
+  std::ofstream(d + "/levels.yaml") << "chunks:\n  hierarchy_window: 2\n  hierarchy_top: 2\n";
   // One thread per chunk job, as the array tasks below get (--cpus-per-task=1).
   const auto local = testing::RunCommand(kLvba + " run --dataset " + d + "/sim --no-keyframes --quiet --threads 1 "
-                                         "--chunk 10 --overlap 4 --jobs 1 --out " + d + "/local");
+                                         "--chunk 10 --overlap 4 --jobs 1 --config " + d + "/levels.yaml --out " + d + "/local");
   ASSERT_EQ(local.exit_code, 0) << local.output;
 
   const auto submitted = testing::RunCommand("cd " + d + " && " + env_ + "LVBA_BIN=" + kLvba +
                                              " LVBA_SBATCH_ARGS='--cpus-per-task=1 --mem=500M' bash " + kSource +
                                              "/scripts/slurm/submit_chunks.sh " + d + "/sim " + d +
-                                             "/cluster 10 4 --no-keyframes");
+                                             "/cluster 10 4 --no-keyframes --config " + d + "/levels.yaml");
   ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
   EXPECT_NE(submitted.output.find("submitted: chunks array"), std::string::npos) << submitted.output;
   const std::string merged = d + "/cluster/merged/report.json";
@@ -128,9 +130,15 @@ TEST_F(SlurmCluster, SubmittedChunksAndMergeGiveTheChunkedRunsResult) {
   EXPECT_EQ(ReadText(d + "/cluster/merged/poses/camera_poses.txt"), ReadText(d + "/local/poses/camera_poses.txt"));
   EXPECT_EQ(ReadText(d + "/cluster/merged/exposures.txt"), ReadText(d + "/local/exposures.txt"));
   // Each chunk ran as an array task of the cluster (its job output names the task).
-  size_t task_outputs = 0;
-  for (const auto& e : fs::directory_iterator(d)) task_outputs += e.path().filename().string().rfind("lvba-chunk-", 0) == 0;
+  size_t task_outputs = 0, node_outputs = 0;
+  for (const auto& e : fs::directory_iterator(d)) {
+    task_outputs += e.path().filename().string().rfind("lvba-chunk-", 0) == 0;
+    node_outputs += e.path().filename().string().rfind("lvba-hierarchy-", 0) == 0;
+  }
   EXPECT_EQ(task_outputs, 3u);
+  EXPECT_EQ(node_outputs, 3u);  // two nodes of level 1, the top
+  // Every node ran as a task: the merge kept them all.
+  EXPECT_NE(ReadText(d + "/cluster/merged/report.json").find("\"nodes_run\": 0"), std::string::npos);
 }
 
 }  // namespace

@@ -288,6 +288,7 @@ int RunCommandLine(int argc, char** argv) {
   AddDemo(&app, &exit_code);
   AddChunkPlan(&app);
   AddMergeChunks(&app, &exit_code);
+  AddHierarchyNode(&app);
   AddDefaultConfig(&app);
   AddExportColmapPcd(&app);
   AddImportColmapPcd(&app);

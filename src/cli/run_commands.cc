@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "cli/dataset_args.h"
 #include "cli/output_args.h"
+#include "pipeline/chunk_hierarchy.h"
 #include "pipeline/chunked_run.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_config.h"
@@ -81,6 +82,19 @@ std::vector<std::string> ChildArgs(const RunSwitches& s, const DatasetArgs& data
   const std::vector<std::string> rosbag = RosbagArgs(data.load.rosbag);
   args.insert(args.end(), rosbag.begin(), rosbag.end());
   return args;
+}
+
+// The recording of a chunk plan, loaded as its chunks were planned (every planned frame, no
+// keyframe selection), for the merge and the hierarchy's nodes.
+Dataset LoadPlannedDataset(const std::string& plan_dir, const ChunkPlan& plan, const std::string& initial_poses,
+                           const RosbagOptions& rosbag) {
+  DatasetLoadOptions load;
+  load.format = plan.format;
+  load.initial_poses = initial_poses;
+  load.rosbag = rosbag;
+  load.image_list = plan_dir + "/all.images";
+  load.select_keyframes = false;
+  return LoadDataset(plan.dataset, load);
 }
 
 RunOptions OptionsFrom(const RunSwitches& s) {
@@ -340,13 +354,7 @@ void AddMergeChunks(CLI::App* app, int* exit_code) {
   cmd->callback([opt, exit_code] {
     const RunOptions options = OptionsFrom(opt->switches);
     const ChunkPlan plan = ReadChunkPlan(opt->plan);
-    DatasetLoadOptions load;
-    load.format = plan.format;
-    load.initial_poses = opt->initial_poses;
-    load.rosbag = opt->rosbag;
-    load.image_list = opt->plan + "/all.images";
-    load.select_keyframes = false;
-    Dataset dataset = LoadDataset(plan.dataset, load);
+    Dataset dataset = LoadPlannedDataset(opt->plan, plan, opt->initial_poses, opt->rosbag);
     if (!opt->switches.config.empty()) dataset.outside_files.push_back(opt->switches.config);
     std::vector<std::string> runs = opt->runs;
     if (runs.empty()) {
@@ -356,6 +364,41 @@ void AddMergeChunks(CLI::App* app, int* exit_code) {
                                    {"config", opt->switches.config}};
     const RunResult r = MergeChunkRuns(dataset, options, opt->plan, runs, opt->out, inputs.dump(), opt->overwrite);
     PrintRunSummary(r, opt->out, exit_code);
+  });
+}
+
+void AddHierarchyNode(CLI::App* app) {
+  auto* cmd = app->add_subcommand(
+      "hierarchy-node", "One node of a chunk plan's hierarchical LiDAR BA, after its chunk runs, level by level (GNU "
+                        "parallel, Slurm); the dataset options and switches are the chunk runs' own, --images the plan's "
+                        "all.images");
+  struct Options {
+    DatasetArgs data;
+    RunSwitches switches;
+    std::string plan;
+    size_t level = 0, node = 0;
+    bool levels = false;
+  };
+  auto opt = std::make_shared<Options>();
+  AddDatasetOptions(cmd, &opt->data);
+  AddRunSwitches(cmd, &opt->switches);
+  cmd->add_option("--plan", opt->plan, "plan folder (plan.json, the chunk runs run_NNN/)")->required();
+  cmd->add_option("--level", opt->level, "level, from 1 (the chunks' keyframes) to the top");
+  cmd->add_option("--node", opt->node, "node of the level, from 0");
+  cmd->add_flag("--levels", opt->levels, "print the node count of each level, bottom first, one a line, and nothing else");
+  cmd->callback([opt] {
+    const RunOptions options = OptionsFrom(opt->switches);
+    const ChunkPlan plan = ReadChunkPlan(opt->plan);
+    if (opt->levels) {
+      if (!options.hierarchy.enabled || options.lidar.skip_ba) return;  // the merge chains the chunks
+      for (const auto& level : PlanHierarchy(HierarchyKeyframes(plan, options.hierarchy), options.hierarchy)) std::printf("%zu\n", level.size());
+      return;
+    }
+    opt->data.load.validate_images = false;  // the node reads scans only; the chunk runs checked the images
+    const Dataset dataset = LoadFromArgs(&opt->data);
+    std::vector<std::string> runs;
+    for (size_t k = 0; k < plan.chunks.size(); ++k) runs.push_back(ChunkRunDir(opt->plan, k));
+    RunHierarchyNode(HierarchyInputsOf(dataset, plan, opt->plan, runs, options), opt->level, opt->node);
   });
 }
 

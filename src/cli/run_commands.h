@@ -12,6 +12,7 @@ void AddRun(CLI::App* app, int* exit_code);
 void AddDemo(CLI::App* app, int* exit_code);
 void AddChunkPlan(CLI::App* app);
 void AddMergeChunks(CLI::App* app, int* exit_code);
+void AddHierarchyNode(CLI::App* app);
 void AddDefaultConfig(CLI::App* app);
 
 }  // namespace lvba

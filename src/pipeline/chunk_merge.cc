@@ -6,6 +6,7 @@
 #include <map>
 
 #include "colmap_io/model_io.h"
+#include "pipeline/chunk_extrinsic.h"
 #include "geometry/timed_pose.h"
 #include "util/error.h"
 #include "util/nearest_in_time.h"
@@ -41,7 +42,8 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// The rigid transform A with A * chunk_i ~ merged_i over the overlap (poses world_from_cam).
+}  // namespace
+
 Rigid3d AverageAlignment(const std::vector<Rigid3d>& merged, const std::vector<Rigid3d>& chunk) {
   Eigen::Vector4d sum = Eigen::Vector4d::Zero();
   Eigen::Quaterniond first;
@@ -58,8 +60,6 @@ Rigid3d AverageAlignment(const std::vector<Rigid3d>& merged, const std::vector<R
   a.translation = t / static_cast<double>(merged.size());
   return a;
 }
-
-}  // namespace
 
 std::string ChunkOverlapLimits::Check() const {
   if (!(max_translation_m > 0)) return "chunks.max_overlap_m must be > 0";
@@ -87,7 +87,14 @@ std::vector<std::string> ChunksPastOverlapLimits(const ChunkPlan& plan, const Me
   return bad;
 }
 
-MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vector<std::string>& run_dirs) {
+const Rigid3d& ChunkPlacement::At(double time) const {
+  size_t piece = 0;
+  while (piece + 1 < start_times.size() && start_times[piece + 1] <= time) ++piece;
+  return merged_from_chunk[piece];
+}
+
+MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vector<std::string>& run_dirs,
+                         const std::vector<ChunkPlacement>& placements) {
   const size_t n = d.camera_frames.size();
   if (plan.chunks.back().last != n) {
     throw FormatError("chunk plan covers " + std::to_string(plan.chunks.back().last) + " camera frames but the dataset " +
@@ -102,17 +109,25 @@ MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vec
     }
   }
   if (run_dirs.size() != plan.chunks.size()) throw OptionError("one run folder per chunk is needed");
+  if (!placements.empty() && placements.size() != plan.chunks.size()) throw OptionError("one placement per chunk is needed");
   const std::vector<size_t> owner = FrameOwners(plan, RigShotsOfFrames(d));
+  const auto time_of_frame = [&](size_t i) { return d.camera_frames[i].timestamp; };
 
   MergedChunks merged;
   merged.world_from_cam.resize(n);
   merged.exposures.assign(n, 1.0);
+  // Placed by the hierarchy, the chunks' cameras also share one extrinsic correction.
+  if (!placements.empty()) merged.extrinsic = MeanChunkExtrinsic(d, plan, run_dirs);
   std::vector<ChunkRun> runs;
   for (size_t k = 0; k < plan.chunks.size(); ++k) {
     const Chunk& c = plan.chunks[k];
     runs.push_back(ReadChunkRun(run_dirs[k], c));
     ChunkRun& run = runs.back();
+    if (!placements.empty()) {
+      for (Rigid3d& world_from_cam : run.world_from_cam) world_from_cam = world_from_cam * merged.extrinsic->camera_fix[k];
+    }
     ChunkMergeInfo info;
+    if (!placements.empty()) info.placement = placements[k];
     if (k > 0) {
       // Overlap frames [c.first, previous.last), whose merged poses the previous chunk set.
       const ChunkRun& prev = runs[k - 1];
@@ -121,24 +136,25 @@ MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vec
       std::vector<Rigid3d> target, mine;
       std::vector<double> ratios;
       for (size_t i = c.first; i < pc.last; ++i) {
-        target.push_back(prev_info.merged_from_chunk * prev.world_from_cam[i - pc.first]);
+        target.push_back(prev_info.placement.At(time_of_frame(i)) * prev.world_from_cam[i - pc.first]);
         mine.push_back(run.world_from_cam[i - c.first]);
         ratios.push_back(prev_info.exposure_scale * prev.exposures[i - pc.first] / run.exposures[i - c.first]);
       }
-      info.merged_from_chunk = AverageAlignment(target, mine);
+      if (placements.empty()) info.placement.merged_from_chunk = {AverageAlignment(target, mine)};
       info.exposure_scale = Median(ratios);
       std::vector<double> dt, dr;
       for (size_t i = 0; i < target.size(); ++i) {
-        const Rigid3d aligned = info.merged_from_chunk * mine[i];
+        const Rigid3d aligned = info.placement.At(time_of_frame(c.first + i)) * mine[i];
         dt.push_back(TranslationDifference(aligned, target[i]));
         dr.push_back(RotationDifferenceDeg(aligned.rotation, target[i].rotation));
       }
       info.overlap_translation_m = Median(dt);
       info.overlap_rotation_deg = Median(dr);
     }
+    info.merged_from_chunk = info.placement.merged_from_chunk.front();
     for (size_t i = c.first; i < c.last; ++i) {
       if (owner[i] != k) continue;
-      merged.world_from_cam[i] = info.merged_from_chunk * run.world_from_cam[i - c.first];
+      merged.world_from_cam[i] = info.placement.At(time_of_frame(i)) * run.world_from_cam[i - c.first];
       merged.exposures[i] = info.exposure_scale * run.exposures[i - c.first];
     }
     merged.chunks.push_back(info);
@@ -159,7 +175,7 @@ MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vec
       if (poses.empty()) continue;
       const TimedPose& p = poses[NearestInTime(poses, lf.timestamp, lidar_time)];
       if (std::abs(p.timestamp - lf.timestamp) < 1e-6) {
-        pose = merged.chunks[k].merged_from_chunk * p.world_from_sensor;
+        pose = merged.chunks[k].placement.At(lf.timestamp) * p.world_from_sensor;
         break;
       }
     }
@@ -178,11 +194,12 @@ MergedChunks MergeChunks(const Dataset& d, const ChunkPlan& plan, const std::vec
     merged.scene.AddImage(image);
   }
   for (size_t k = 0; k < runs.size(); ++k) {
-    const Rigid3d& a = merged.chunks[k].merged_from_chunk;
     for (const auto& [pid, point] : runs[k].model.Points3D()) {
       if (point.track.empty()) continue;
       const size_t ref = runs[k].frame_of_image.at(point.track.front().image_id);
       if (owner[ref] != k) continue;
+      // Moved with the piece of the chunk its reference frame is in.
+      const Rigid3d& a = merged.chunks[k].placement.At(time_of_frame(ref));
       Point3D p = point;
       p.xyz = a * point.xyz;
       if (point.normal) p.normal = a.rotation * *point.normal;

@@ -8,7 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/chunk_hierarchy.h"
 #include "pipeline/chunk_merge.h"
+#include "pipeline/run_config.h"
 #include "pipeline/run_html_report.h"
 #include "pipeline/run_report.h"
 #include "util/atomic_directory.h"
@@ -105,16 +107,23 @@ void MarkChunkDone(const std::string& run_dir, const std::string& key) {
   file.Commit();
 }
 
+// What the hierarchy gave the merge: each chunk's correction (none: the overlap chain), and its
+// nodes, for report.json.
+struct HierarchyRun {
+  std::vector<ChunkPlacement> corrections;
+  size_t levels = 0, nodes_run = 0, nodes_kept = 0;
+};
+
 // Merge, evaluate, write the outputs of the whole recording into `out` and commit it.
 // `chunks_dir`, when given, becomes OUT/chunks just before the commit.
 void MergeAndWrite(const Dataset& d, const RunOptions& options, const ChunkPlan& plan,
                    const std::vector<std::string>& run_dirs, AtomicDirectory* out, const std::string& out_dir,
-                   const std::string& inputs_json, RunLog* log, RunResult* result, const std::string& chunks_dir = "",
-                   size_t chunks_kept = 0) {
+                   const HierarchyRun& hierarchy, const std::string& inputs_json, RunLog* log, RunResult* result,
+                   const std::string& chunks_dir = "", size_t chunks_kept = 0) {
   MergedChunks merged;
   {
     StageClock clock("merge chunks", &result->timings, log);
-    merged = MergeChunks(d, plan, run_dirs);
+    merged = MergeChunks(d, plan, run_dirs, hierarchy.corrections);
   }
   for (size_t k = 0; k < merged.chunks.size(); ++k) {
     char line[200];
@@ -184,6 +193,18 @@ void MergeAndWrite(const Dataset& d, const RunOptions& options, const ChunkPlan&
   report["chunk_overlap_limits"] = {{"max_overlap_m", options.chunk_overlap.max_translation_m},
                                     {"max_overlap_deg", options.chunk_overlap.max_rotation_deg}};
   report["chunks_kept"] = chunks_kept;  // finished chunks of a killed run that were not run again
+  report["chunk_alignment"] = hierarchy.corrections.empty() ? "overlap chain" : "hierarchical LiDAR BA";
+  report["hierarchy"] = {{"levels", hierarchy.levels}, {"nodes_run", hierarchy.nodes_run}, {"nodes_kept", hierarchy.nodes_kept}};
+  if (merged.extrinsic) {
+    nlohmann::json per_chunk = nlohmann::json::array();
+    for (const Rigid3d& dk : merged.extrinsic->chunk_correction) {
+      per_chunk.push_back(RotationDifferenceDeg(dk.rotation, Eigen::Quaterniond::Identity()));
+    }
+    report["recording_extrinsic_correction"] = {
+        {"rotation_deg", RotationDifferenceDeg(merged.extrinsic->mean_correction.rotation, Eigen::Quaterniond::Identity())},
+        {"translation_m", merged.extrinsic->mean_correction.translation.norm()},
+        {"chunk_rotation_deg", per_chunk}};
+  }
   {
     AtomicFile file(out->path() + "/report.json", false);
     file.stream() << report.dump(2) << "\n";
@@ -226,6 +247,79 @@ void AddChunkCounts(const nlohmann::json& j, size_t k, RunResult* result) {
   }
 }
 
+bool HierarchyApplies(const RunOptions& options, const ChunkPlan& plan) {
+  return options.hierarchy.enabled && !options.lidar.skip_ba && plan.chunks.size() > 1;
+}
+
+// Level by level, the nodes not kept from an earlier run, as `lvba hierarchy-node` jobs (at most
+// `jobs` at a time); then the chunks' corrections. A failed node throws, naming it and its log.
+HierarchyRun RunHierarchyJobs(const HierarchyInputs& in, const ChunkedRunOptions& chunked, const std::string& plan_dir,
+                              RunLog* log, RunResult* result) {
+  StageClock clock("hierarchy jobs", &result->timings, log);
+  const HierarchyLevels levels = PlanHierarchy(HierarchyKeyframes(*in.plan, in.hierarchy), in.hierarchy);
+  HierarchyRun run;
+  run.levels = levels.size();
+  std::error_code ec;
+  fs::create_directories(in.dir, ec);
+  if (ec) throw IoError(in.dir + ": cannot create the hierarchy's folder (" + ec.message() + ")");
+  for (size_t level = 1; level <= levels.size(); ++level) {
+    std::vector<ChildCommand> commands;
+    std::vector<size_t> nodes;
+    for (size_t i = 0; i < levels[level - 1].size(); ++i) {
+      if (HierarchyNodeIsDone(in, level, i)) {
+        ++run.nodes_kept;
+        continue;
+      }
+      ChildCommand c;
+      // The dataset as the chunks load it (their arguments), every planned frame.
+      c.argv = {SelfExecutable(), "hierarchy-node", "--plan", plan_dir, "--level", std::to_string(level), "--node",
+                std::to_string(i), "--dataset", in.plan->dataset, "--format", in.plan->format, "--images",
+                plan_dir + "/all.images", "--no-keyframes", "--quiet", "--threads", std::to_string(chunked.threads_per_job)};
+      c.argv.insert(c.argv.end(), chunked.child_args.begin(), chunked.child_args.end());
+      char log_name[64];
+      std::snprintf(log_name, sizeof(log_name), "/level_%zu_node_%03zu.log", level, i);
+      c.log_path = in.dir + log_name;
+      commands.push_back(std::move(c));
+      nodes.push_back(i);
+    }
+    log->Info("hierarchy: level " + std::to_string(level) + " of " + std::to_string(levels.size()) + ", " +
+              std::to_string(levels[level - 1].size()) + " nodes, " + std::to_string(commands.size()) + " to run");
+    run.nodes_run += commands.size();
+    Progress progress("hierarchy: level " + std::to_string(level) + " nodes", commands.size());
+    const std::vector<int> codes = RunProcesses(
+        commands, chunked.jobs, [](size_t, int, void* p) { static_cast<Progress*>(p)->Tick(); }, &progress);
+    for (size_t j = 0; j < codes.size(); ++j) {
+      if (codes[j] != 0) {
+        throw Error("hierarchy node " + std::to_string(nodes[j]) + " of level " + std::to_string(level) +
+                    " failed with exit code " + std::to_string(codes[j]) + "; its log ends:" +
+                    LastLines(commands[j].log_path, 3));
+      }
+    }
+  }
+  run.corrections = ChunkPlacements(in);
+  return run;
+}
+
+// The same in this process (`lvba merge-chunks` after engines that ran only the chunks).
+HierarchyRun RunMissingHierarchyNodes(const HierarchyInputs& in, RunLog* log, RunResult* result) {
+  StageClock clock("hierarchy", &result->timings, log);
+  const HierarchyLevels levels = PlanHierarchy(HierarchyKeyframes(*in.plan, in.hierarchy), in.hierarchy);
+  HierarchyRun run;
+  run.levels = levels.size();
+  for (size_t level = 1; level <= levels.size(); ++level) {
+    for (size_t i = 0; i < levels[level - 1].size(); ++i) {
+      if (HierarchyNodeIsDone(in, level, i)) {
+        ++run.nodes_kept;
+      } else {
+        RunHierarchyNode(in, level, i);
+        ++run.nodes_run;
+      }
+    }
+  }
+  run.corrections = ChunkPlacements(in);
+  return run;
+}
+
 }  // namespace
 
 void AddChunkReport(const std::string& run_dir, size_t k, RunResult* result) {
@@ -240,6 +334,26 @@ void AddChunkReport(const std::string& run_dir, size_t k, RunResult* result) {
     // A field of the wrong type: the report was edited or damaged after its run.
     throw FormatError(path + ": " + e.what());
   }
+}
+
+// Their key holds only the options a node reads (the
+// LiDAR stage's and the hierarchy's), so a parent and its node jobs, whose other switches differ
+// (--no-eval, ...), compute the same key.
+HierarchyInputs HierarchyInputsOf(const Dataset& d, const ChunkPlan& plan, const std::string& plan_dir,
+                                  const std::vector<std::string>& run_dirs, const RunOptions& options) {
+  HierarchyInputs in;
+  in.dataset = &d;
+  in.plan = &plan;
+  in.run_dirs = run_dirs;
+  in.dir = HierarchyDir(plan_dir);
+  in.lidar = options.lidar;
+  in.lidar.skip_ba = false;
+  in.hierarchy = options.hierarchy;
+  RunOptions keyed;
+  keyed.lidar = in.lidar;
+  keyed.hierarchy = in.hierarchy;
+  in.options_text = ConfigToYaml(keyed);
+  return in;
 }
 
 std::string ChunkedRunOptions::Check() const {
@@ -337,7 +451,11 @@ RunResult RunChunkedPipeline(const Dataset& d, const RunOptions& options, const 
     // The chunk's project.ini names the temporary folder it was written in: open the merged one.
     fs::remove(run_dirs[k] + "/project.ini", ec);
   }
-  MergeAndWrite(d, options, plan, run_dirs, &out, out_dir, inputs_json, &log, &result, chunks_dir, kept);
+  HierarchyRun hierarchy;
+  if (HierarchyApplies(options, plan)) {
+    hierarchy = RunHierarchyJobs(HierarchyInputsOf(d, plan, chunks_dir, run_dirs, options), chunked, chunks_dir, &log, &result);
+  }
+  MergeAndWrite(d, options, plan, run_dirs, &out, out_dir, hierarchy, inputs_json, &log, &result, chunks_dir, kept);
   return result;
 }
 
@@ -358,7 +476,11 @@ RunResult MergeChunkRuns(const Dataset& d, const RunOptions& options, const std:
   RunLog log(Progress::IsQuiet());
   RunResult result;
   for (size_t k = 0; k < run_dirs.size(); ++k) AddChunkReport(run_dirs[k], k, &result);
-  MergeAndWrite(d, options, plan, run_dirs, &out, out_dir, inputs_json, &log, &result);
+  HierarchyRun hierarchy;
+  if (HierarchyApplies(options, plan)) {
+    hierarchy = RunMissingHierarchyNodes(HierarchyInputsOf(d, plan, plan_dir, run_dirs, options), &log, &result);
+  }
+  MergeAndWrite(d, options, plan, run_dirs, &out, out_dir, hierarchy, inputs_json, &log, &result);
   return result;
 }
 

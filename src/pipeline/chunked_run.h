@@ -11,13 +11,18 @@
 // and every option its run gets). A run that is killed leaves them there, and the next
 // `lvba run --chunk` into the same OUT keeps every chunk whose marker matches its key and runs
 // only the rest; once the merged OUT is committed, OUT.chunks/ moves into OUT/chunks/.
-// The same steps run on other engines: `lvba chunk-plan`, one `lvba run --images` per chunk
-// (GNU parallel, a Slurm array: scripts/chunks_parallel.sh, scripts/slurm/), `lvba merge-chunks`.
+// Between the chunks and the merge, the hierarchical LiDAR BA (chunk_hierarchy.h) puts every
+// chunk in one gauge: its nodes run level by level as `lvba hierarchy-node` jobs, J at a time,
+// in OUT.chunks/hierarchy/, each kept on a resume when its inputs are unchanged.
+// The same steps run on other engines: `lvba chunk-plan`, one `lvba run --images` per chunk, one
+// `lvba hierarchy-node` per node and level (GNU parallel, a Slurm array per step:
+// scripts/chunks_parallel.sh, scripts/slurm/), `lvba merge-chunks` (which runs any node not yet run).
 
 #include <string>
 #include <vector>
 
 #include "dataset/dataset.h"
+#include "pipeline/chunk_hierarchy.h"
 #include "pipeline/chunk_plan.h"
 #include "pipeline/pipeline.h"
 
@@ -46,6 +51,11 @@ RunResult RunChunkedPipeline(const Dataset& dataset, const RunOptions& options, 
 RunResult MergeChunkRuns(const Dataset& dataset, const RunOptions& options, const std::string& plan_dir,
                          const std::vector<std::string>& run_dirs, const std::string& out_dir,
                          const std::string& inputs_json = "{}", bool overwrite = false);
+
+// The inputs of the hierarchy's node jobs (chunk_hierarchy.h) of a plan in `plan_dir`, the same
+// in the parent and in each `lvba hierarchy-node` job.
+HierarchyInputs HierarchyInputsOf(const Dataset& dataset, const ChunkPlan& plan, const std::string& plan_dir,
+                                  const std::vector<std::string>& run_dirs, const RunOptions& options);
 
 // Adds chunk `chunk`'s counts, degraded reasons and warnings (its run_dir/report.json) to `result`.
 // A missing report adds nothing; one that is not JSON, or has a field of the wrong type, throws

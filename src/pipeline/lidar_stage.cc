@@ -19,6 +19,16 @@ std::string LidarStageOptions::Check() const {
   return visibility.Check();
 }
 
+std::vector<Eigen::Vector3d> FilteredScanPoints(const ScanReadResult& scan, const LidarStageOptions& options) {
+  std::vector<Eigen::Vector3d> kept;
+  kept.reserve(scan.points.size());
+  for (const LidarPoint& p : scan.points) {
+    const double r = p.Position().norm();
+    if (r >= options.min_range && r <= options.ba.max_range) kept.push_back(p.Position());
+  }
+  return options.ba.downsample > 0 ? DownsampleVoxelGrid(kept, options.ba.downsample) : kept;
+}
+
 LidarStageResult RunLidarStage(const Dataset& dataset, const LidarStageOptions& options) {
   const std::string problem = options.Check();
   if (!problem.empty()) throw OptionError(problem);
@@ -30,16 +40,9 @@ LidarStageResult RunLidarStage(const Dataset& dataset, const LidarStageOptions& 
     Progress progress("lidar: read scans", m);
     ParallelFor(static_cast<long>(m), [&](long j) {
       const std::shared_ptr<const ScanReadResult> scan = ReadLidarScan(dataset, j);
-      const ScanReadResult& read = *scan;
-      std::vector<Eigen::Vector3d> kept;
-      kept.reserve(read.points.size());
-      for (const LidarPoint& p : read.points) {
-        const double r = p.Position().norm();
-        if (r >= options.min_range && r <= options.ba.max_range) kept.push_back(p.Position());
-      }
-      counts[j] = read.points.size();
-      dropped[j] = read.num_non_finite_dropped;
-      scans[j] = options.ba.downsample > 0 ? DownsampleVoxelGrid(kept, options.ba.downsample) : kept;
+      counts[j] = scan->points.size();
+      dropped[j] = scan->num_non_finite_dropped;
+      scans[j] = FilteredScanPoints(*scan, options);
       progress.Tick();
     });
   }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dataset/dataset.h"
+#include "lidar/scan_io.h"
 #include "lidar/lidar_ba.h"
 #include "lidar/plane_points.h"
 #include "lidar/visibility_map.h"
@@ -37,6 +38,10 @@ struct LidarStageResult {
 };
 
 LidarStageResult RunLidarStage(const Dataset& dataset, const LidarStageOptions& options);
+
+// A scan's points as the LiDAR BA takes them: within [min_range, max_range] of the sensor, then
+// voxel-grid downsampled (ba.downsample).
+std::vector<Eigen::Vector3d> FilteredScanPoints(const ScanReadResult& scan, const LidarStageOptions& options);
 
 // `lvba lidar-ba`'s report.json (the LiDAR BA's figures, counts, warnings), written atomically.
 void WriteLidarStageReport(const std::string& path, const Dataset& dataset, const LidarStageResult& r);

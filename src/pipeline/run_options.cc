@@ -14,6 +14,8 @@ std::string RunOptions::Check() const {
   if (!problem.empty()) return "evaluation: " + problem;
   problem = chunk_overlap.Check();
   if (!problem.empty()) return problem;
+  problem = hierarchy.Check();
+  if (!problem.empty()) return problem;
   return trainer.Check();
 }
 

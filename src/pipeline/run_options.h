@@ -5,6 +5,7 @@
 #include <string>
 
 #include "evaluation/evaluator.h"
+#include "pipeline/chunk_hierarchy.h"
 #include "pipeline/chunk_merge.h"
 #include "pipeline/lidar_stage.h"
 #include "pipeline/trainer_outputs.h"
@@ -19,6 +20,7 @@ struct RunOptions {
   MapAlignmentOptions alignment;  // after the visual BA (skipped with it)
   EvaluationOptions evaluation;
   ChunkOverlapLimits chunk_overlap;  // a chunked run or merge: past it a chunk is bad (exit 3)
+  HierarchyOptions hierarchy;        // a chunked run or merge: one gauge over the chunks
   bool skip_visual_ba = false;  // LiDAR BA and eq. (1) only
   bool evaluate = true;         // colorize-and-render PSNR/SSIM before and after each stage
   bool write_pcd = false;       // also map_rgb.pcd beside map_rgb.ply
