@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Local accuracy of a trajectory against the truth, per stretch of frames.
 
-Usage: bench/local_accuracy.py GT.txt EST.txt STEP SPAN
+Usage: bench/local_accuracy.py GT.txt EST.txt STEP SPAN [AT]
   GT.txt, EST.txt: TUM files (t tx ty tz qx qy qz qw, world_from_sensor), matched by timestamp
   STEP: frames apart (1: LiDAR frame to frame; 10: cameras 10 frames apart)
   SPAN: frames per stretch (500)
+  AT: frames, comma-separated (a chunked run's seams, e.g. 95,185,...): also the error of the step
+      from frame f-1 to f at each of them, where ownership passes from one chunk to the next
 Prints, per stretch, the median error of the relative motion over STEP frames: translation (mm)
 and rotation (deg). Absolute errors over a drive without a loop are bounded only by what it can
 observe; these are the figures docs/long_recordings.md and BENCHMARKS.md quote.
@@ -65,6 +67,12 @@ def main():
         dt.sort()
         dr.sort()
         print(f"frames {first}-{last - 1}: median {1000 * dt[len(dt) // 2]:.2f} mm / {dr[len(dr) // 2]:.4f} deg")
+    for f in (int(x) for x in sys.argv[5].split(',')) if len(sys.argv) > 5 else []:
+        if not 0 < f < len(times):
+            continue
+        e = relative(est[times[f - 1]], est[times[f]])
+        g = relative(gt[times[f - 1]], gt[times[f]])
+        print(f"step {f - 1}-{f}: {1000 * math.dist(e[:3], g[:3]):.1f} mm / {angle_deg(qmul(qinv(g[3:]), e[3:])):.3f} deg")
 
 
 if __name__ == '__main__':

@@ -112,6 +112,7 @@ std::string LidarBAOptions::Check() const {
   if (!(max_range > 0)) return "max_range must be positive";
   if (max_lm_iterations < 1) return "max_lm_iterations must be >= 1";
   if (!(step_tolerance >= 0)) return "step_tolerance must be >= 0";
+  if (!(max_scan_move_m > 0) || !(max_scan_turn_deg > 0)) return "max_scan_move_m and max_scan_turn_deg must be positive";
   if (min_planes < 1 || min_planes_per_scan < 0) return "min_planes must be >= 1 and min_planes_per_scan >= 0";
   if (!(min_plane_point_fraction >= 0 && min_plane_point_fraction < 1)) return "min_plane_point_fraction must be in [0, 1)";
   if (!(degeneracy_ratio >= 0 && degeneracy_ratio < 1)) return "degeneracy_ratio must be in [0, 1)";
@@ -154,7 +155,9 @@ LidarBAResult SolveLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scan
   std::vector<ScanNormalEquations> partial;
   Eigen::VectorXd g;
   ScanNormalEquations h;
+  int retries = 0;  // outer iterations run again after a runaway (below)
   for (size_t outer = 0; outer < sizes.size(); ++outer) {
+    const std::vector<Rigid3d> poses_before = poses;
     PlaneVoxelOptions vo = options.voxels;
     vo.root_voxel_size = sizes[outer];
     voxels = BuildPlaneVoxels(scans, poses, vo);
@@ -272,6 +275,35 @@ LidarBAResult SolveLidarBA(const std::vector<std::vector<Eigen::Vector3d>>& scan
         }
       }
       if (!accepted) break;
+    }
+    // A group of scans that holds together but to nothing else (a livox looking at one wall, a
+    // corridor) can slide along its free direction without any cost: each scan's own Hessian block
+    // is not degenerate, the group's is, and LM walks it kilometres away (a simulated loop with
+    // 3 cm / 0.15 deg of drift per frame: 14 scans 2.9 km off). Such scans keep their input poses
+    // and the outer iteration runs again without them.
+    std::vector<int> runaway;
+    for (size_t j = 1; j < m; ++j) {
+      if (free[j] && (TranslationDifference(poses[j], initial[j]) > options.max_scan_move_m ||
+                      RotationDifferenceDeg(poses[j].rotation, initial[j].rotation) > options.max_scan_turn_deg)) {
+        runaway.push_back(static_cast<int>(j));
+      }
+    }
+    if (!runaway.empty() && retries < 3) {
+      ++retries;
+      poses = poses_before;
+      for (int j : runaway) {
+        free[j] = false;
+        poses[j] = initial[j];
+        result.fixed_scans.push_back(j);
+      }
+      char text[200];
+      std::snprintf(text, sizeof(text),
+                    "lidar ba: %zu scans moved past lidar.max_scan_move_m %.1f m / max_scan_turn_deg %.1f deg from "
+                    "their input (scan %d first): input poses kept, the iteration run again",
+                    runaway.size(), options.max_scan_move_m, options.max_scan_turn_deg, runaway.front());
+      result.warnings.push_back(text);
+      --outer;
+      continue;
     }
     progress.Tick();
   }

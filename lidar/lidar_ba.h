@@ -8,7 +8,8 @@
 //   - fewer than min_planes planes in total, or plane points below min_plane_point_fraction;
 //   - a degenerate problem: every scan's constraints leave a (near) null direction, e.g. a single
 //     plane or a corridor, where the solution would wander (a single degenerate scan is held fixed);
-//   - a final cost above the cost of the input poses (never return something worse).
+//   - a final cost above the cost of the input poses (never return something worse);
+//   - a scan moved past max_scan_move_m / max_scan_turn_deg (a group's slide) keeps its input pose.
 // A scan that sees fewer than min_planes_per_scan planes keeps its input pose (it is held fixed).
 
 #include <string>
@@ -44,6 +45,12 @@ struct LidarBAOptions {
   // couples only the scans that see it), so a long drive costs time and memory linear in its scans
   // (lidar/scan_normal_equations.h). The crossover: BENCHMARKS.md, "LiDAR BA: dense and sparse".
   int dense_max_scans = 500;
+  // A scan the BA moves further than this from its input pose slid along a direction its group of
+  // scans leaves free (their planes all parallel): it keeps its input pose and the outer iteration
+  // runs again. Far above any front-end's error within a chunk (centimetres to decimetres), far
+  // below a slide (kilometres).
+  double max_scan_move_m = 5.0;
+  double max_scan_turn_deg = 10.0;
   std::string Check() const;
 };
 

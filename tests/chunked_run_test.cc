@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "colmap_io/model_io.h"
+#include "geometry/timed_pose.h"
 #include "pipeline/chunk_hierarchy.h"
 #include "pipeline/chunk_plan.h"
 #include "support/run_command.h"
@@ -430,6 +431,42 @@ TEST_F(ChunkedRun, AFailingChunkIsNamedAndNothingIsWritten) {
   EXPECT_NE(r.output.find("chunk 2 (frames 12..19) failed with exit code 1"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("000018.bin: KITTI .bin size"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// The error of the relative pose from the first LiDAR frame to the last against the truth's: on a
+// loop that returns to its start, how far apart the two passes are.
+std::pair<double, double> RevisitError(const std::string& gt_path, const std::string& est_path) {
+  const std::vector<TimedPose> gt = ReadTumFile(gt_path), est = ReadTumFile(est_path);
+  EXPECT_EQ(gt.size(), est.size());
+  const Rigid3d g = gt.front().world_from_sensor.Inverse() * gt.back().world_from_sensor;
+  const Rigid3d e = est.front().world_from_sensor.Inverse() * est.back().world_from_sensor;
+  return {TranslationDifference(g, e), RotationDifferenceDeg(g.rotation, e.rotation)};
+}
+
+// A handheld livox loop of 200 frames back to its start (2.5 m from it), in five chunks: the
+// input's two passes are 20 cm / 0.64 deg apart; the chain of overlaps halves that, the hierarchy
+// closes it (its top BA sees the last chunk's planes meet the first's).
+TEST(ChunkedLoop, TheHierarchyClosesALoopTheChainLeavesOpen) {
+  testing::TempDir dir;
+  const auto sim = testing::RunCommand(kLvba + " simulate --out " + dir / "sim" + " --frames 200 --width 240 --height 180 "
+                                       "--trajectory loop --lidar livox --pose-noise 0.05,0.5 --lidar-drift 0.01,0.05 --seed 2");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const auto run = testing::RunCommand(kLvba + " run --dataset " + dir / "sim" + " --no-keyframes --quiet --threads 2 "
+                                       "--chunk 50 --overlap 10 --jobs 2 --out " + dir / "hier");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ofstream(dir / "chain.yaml") << "chunks:\n  hierarchy: false\n";
+  const auto chain = testing::RunCommand(kLvba + " merge-chunks --plan " + dir / "hier/chunks" + " --quiet --no-eval --config " +
+                                         dir / "chain.yaml --out " + dir / "chain");
+  ASSERT_EQ(chain.exit_code, 0) << chain.output;
+  const std::string gt = dir / "sim/gt/lidar_poses.txt";
+  const auto [input_m, input_deg] = RevisitError(gt, dir / "sim/lidar/poses.txt");
+  const auto [chain_m, chain_deg] = RevisitError(gt, dir / "chain/poses/lidar_poses.txt");
+  const auto [hier_m, hier_deg] = RevisitError(gt, dir / "hier/poses/lidar_poses.txt");
+  EXPECT_GT(input_m, 0.1);  // an open loop to close
+  EXPECT_LT(hier_m, 0.02);  // the two passes agree within 2 cm
+  EXPECT_LT(hier_deg, 0.08);
+  EXPECT_LT(hier_m, 0.5 * chain_m) << "chain " << chain_m << " m / " << chain_deg << " deg";
+  EXPECT_LT(hier_deg, chain_deg);
 }
 
 }  // namespace

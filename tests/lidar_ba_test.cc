@@ -245,6 +245,43 @@ TEST(LidarBA, RecoversPerturbedSimulatedPoses) {
   EXPECT_LT(r.final_thickness, 0.7 * r.initial_thickness);
 }
 
+// The runaway guard, through its threshold: with lidar.max_scan_move_m below the corrections the
+// BA makes (the inputs are 5 cm off), the scans it would move that far keep their input poses
+// exactly, the BA says so, and the others are still adjusted. (A real slide, a group of scans
+// walking kilometres along a direction they leave free, is the livox loop with 3 cm / 0.15 deg
+// of drift per frame: BENCHMARKS.md, "A loop through the hierarchy".)
+TEST(LidarBA, AScanMovedPastTheLimitKeepsItsInputPose) {
+  testing::TempDir dir;
+  const Dataset d = SimulateStreetScans(dir / "sim", 12, 0, 0, SimulatorOptions().seed);
+  std::mt19937 rng(4);
+  std::vector<Rigid3d> initial = d.ground_truth->world_from_lidar;
+  for (size_t j = 1; j < initial.size(); ++j) initial[j] = initial[j] * RandomPose(&rng, 0.05 / std::sqrt(3.0), 0.5);
+  const auto scans = LoadScans(d, 40);
+  const LidarBAResult free_run = RunLidarBA(scans, initial, LidarBAOptions());
+  ASSERT_TRUE(free_run.optimised);
+  std::vector<double> moved;
+  for (size_t j = 1; j < initial.size(); ++j) moved.push_back(TranslationDifference(free_run.world_from_scan[j], initial[j]));
+  std::vector<double> sorted = moved;
+  std::sort(sorted.begin(), sorted.end());
+  LidarBAOptions o;
+  o.max_scan_move_m = sorted[sorted.size() / 2] + 1e-3;  // about half the scans past it
+  const LidarBAResult r = RunLidarBA(scans, initial, o);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.front().find("moved past lidar.max_scan_move_m"), std::string::npos) << r.warnings.front();
+  size_t held = 0;
+  for (size_t j = 1; j < initial.size(); ++j) {
+    const bool is_held = std::find(r.fixed_scans.begin(), r.fixed_scans.end(), static_cast<int>(j)) != r.fixed_scans.end();
+    if (is_held) {
+      ++held;
+      EXPECT_EQ(r.world_from_scan[j].translation, initial[j].translation) << j;
+    } else {
+      EXPECT_LE(TranslationDifference(r.world_from_scan[j], initial[j]), o.max_scan_move_m) << j;
+    }
+  }
+  EXPECT_GT(held, 0u);
+  EXPECT_LT(held, initial.size() - 1);
+}
+
 std::vector<std::vector<Eigen::Vector3d>> SyntheticScans(int count, bool corridor) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-10, 10);

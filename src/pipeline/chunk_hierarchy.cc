@@ -170,10 +170,10 @@ size_t HierarchyKeyframes(const ChunkPlan& plan, const HierarchyOptions& options
   return keyframes;
 }
 
-HierarchyLevels PlanHierarchy(size_t chunks, const HierarchyOptions& options) {
+HierarchyLevels PlanHierarchy(size_t keyframes, const HierarchyOptions& options) {
   HierarchyLevels levels;
   const size_t window = static_cast<size_t>(options.window);
-  for (size_t n = chunks; n > 1; n = levels.back().size()) {
+  for (size_t n = keyframes; n > 1; n = levels.back().size()) {
     std::vector<std::pair<size_t, size_t>> level;
     if (n <= static_cast<size_t>(options.max_top)) {
       level.push_back({0, n});
@@ -252,7 +252,15 @@ void RunHierarchyNode(const HierarchyInputs& in, size_t level, size_t node) {
     }
   }
   std::vector<Rigid3d> adjusted = initial;
-  if (clouds.size() > 1) adjusted = RunLidarBA(clouds, initial, in.lidar.ba).world_from_scan;
+  if (clouds.size() > 1) {
+    const LidarBAResult ba = RunLidarBA(clouds, initial, in.lidar.ba);
+    adjusted = ba.world_from_scan;
+    // The node's log (its job's standard output): what a user looks at when a seam is off.
+    std::printf("hierarchy level %zu node %zu: %zu keyframes, %zu plane voxels, thickness %.4f -> %.4f m, %s\n", level,
+                node, clouds.size(), ba.plane_voxels, ba.initial_thickness, ba.final_thickness,
+                ba.optimised ? "adjusted" : "held at the chain (a guard)");
+    for (const std::string& w : ba.warnings) std::printf("hierarchy level %zu node %zu: %s\n", level, node, w.c_str());
+  }
 
   fs::create_directories(in.dir);
   const Rigid3d node_from_world = adjusted.front().Inverse();
