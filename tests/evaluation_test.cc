@@ -191,6 +191,45 @@ TEST_F(Evaluation, HeldOutColouringScoresAnImageByTheOtherHalfOfTheShots) {
   EXPECT_THROW(Evaluate(one, held), OptionError);
 }
 
+// Windows of four shots (10 = 4 + 4 + 2; two is half a window, so the last stays a window of
+// its own): every image still evaluated, each window's map smaller than the whole one, figures
+// near the one map's, an image moved off still loses in its window, and the protocol says so. Held-out colouring
+// works per window.
+TEST_F(Evaluation, WindowsOfShotsBoundTheMapAndKeepEveryImage) {
+  const EvaluationResult whole = Run(Truth());
+  EvaluationOptions windowed;
+  windowed.window_shots = 4;
+  const EvaluationResult w = Evaluate(Truth(), windowed);
+  ASSERT_EQ(w.images.size(), 10u);
+  for (size_t i = 0; i < 10; ++i) EXPECT_EQ(w.images[i].name, whole.images[i].name);
+  EXPECT_EQ(w.window_shots, 4);
+  EXPECT_EQ(whole.window_shots, 0);
+  EXPECT_EQ(w.map, nullptr);
+  EXPECT_LT(w.map_points, 0.8 * whole.map_points);
+  // Fewer images per map: each one's own colours weigh more (measured 33.71 against 32.47 dB).
+  EXPECT_GT(w.psnr, whole.psnr - 0.5);
+  EXPECT_LT(w.psnr, whole.psnr + 2.0);
+  EXPECT_EQ(w.pose_errors->translation_raw.max, whole.pose_errors->translation_raw.max);
+  // A recording no longer than the window is evaluated as one map, bit for bit.
+  windowed.window_shots = 10;
+  EXPECT_EQ(Evaluate(Truth(), windowed).psnr, whole.psnr);
+  windowed.window_shots = 4;
+  EvaluationInput off = Truth();
+  off.world_from_cam[5] =
+      off.world_from_cam[5] *
+      Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * M_PI / 180, Eigen::Vector3d(1, 2, 0).normalized())),
+              Eigen::Vector3d(0.02, -0.01, 0.03));
+  EXPECT_LT(Evaluate(off, windowed).images[5].psnr, w.images[5].psnr - 1.0);
+  windowed.held_out = true;
+  EXPECT_EQ(Evaluate(Truth(), windowed).images.size(), 10u);
+  TempDir dir;
+  WriteEvaluationReport(dir / "report.json", w);
+  std::ifstream f(dir / "report.json");
+  EXPECT_EQ(nlohmann::json::parse(f)["protocol"]["window_shots"], 4);
+  windowed.window_shots = -1;
+  EXPECT_THROW(Evaluate(Truth(), windowed), OptionError);
+}
+
 TEST_F(Evaluation, AlignedErrorsRemoveACommonOffset) {
   EvaluationInput input = Truth();
   const Rigid3d offset(Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(0.1, 0, 0));

@@ -53,6 +53,14 @@ struct EvaluationOptions {
   // and scores above them, docs/method.md); with held-out colouring an image's score depends on
   // how well its pose agrees with its neighbours', not with itself. No map_rgb.ply is dumped.
   bool held_out = false;
+  // A recording of more evaluated shots than this is evaluated a window of this many shots at a
+  // time, each with a map of its own (0: one map): the map of a window is what is held, so the
+  // evaluation's memory stops growing with the drive (a 1,000-frame street's map took 1.2 GB).
+  // Recordings up to it are evaluated as one, bit for bit as before.
+  int window_shots = 500;
+  // Only every n-th shot is evaluated (and colours the maps): a sample of a long drive
+  // (applied by the run's evaluation, pipeline/run_steps.h; `lvba eval` evaluates what it is given).
+  int every_nth_shot = 1;
   std::string Check() const;
 };
 
@@ -81,8 +89,10 @@ struct EvaluationResult {
   RadianceMapOptions map_options;
   RenderOptions render_options;
   bool held_out = false;                    // EvaluationOptions::held_out
+  int window_shots = 0;                      // shots per map when evaluated in windows (0: one map)
   // The colourised map that was rendered: a run writes it as map_rgb.ply instead of colourising
-  // the same poses again. Null with held-out colouring (two maps, neither of every image).
+  // the same poses again. Null with held-out colouring (two maps, neither of every image) and
+  // when evaluated in windows.
   std::shared_ptr<const RadianceMap> map;
 };
 

@@ -128,6 +128,9 @@ std::vector<ConfigKey> ConfigKeys(RunOptions* o) {
       {"evaluation.min_range", "LiDAR points nearer the scanner are not coloured (m)", &e.map.min_range},
       {"evaluation.max_range", "nor farther ones (m; 0: no limit)", &e.map.max_range},
       {"evaluation.max_splat", "largest splat half-size (pixels), render: splat", &e.render.max_splat_half_size},
+      {"evaluation.window_shots", "more evaluated shots than this: one map per window of this many (0: one map)",
+       &e.window_shots},
+      {"evaluation.every_nth_shot", "evaluate (and colour the maps with) every n-th shot only", &e.every_nth_shot},
       // Chunked runs and merges (docs/long_recordings.md).
       {"chunks.max_overlap_m", "a chunk disagreeing more with the one before in their overlap is bad: exit 3 (m)",
        &o->chunk_overlap.max_translation_m},

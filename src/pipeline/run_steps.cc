@@ -23,6 +23,9 @@ EvaluationResult EvaluatePoses(const Dataset& d, const std::vector<Rigid3d>& wor
                                const std::vector<Rigid3d>& world_from_cam, const std::vector<double>& exposures,
                                const EvaluationOptions& options, const std::string& label, RunLog* log) {
   EvaluationInput input = InputFromDataset(d);
+  for (size_t i = 0; i < d.camera_frames.size(); ++i) {
+    input.evaluated[i] = d.camera_frames[i].shot % static_cast<uint32_t>(options.every_nth_shot) == 0;
+  }
   input.world_from_lidar = world_from_lidar;
   input.world_from_cam = world_from_cam;
   input.exposures = exposures;
