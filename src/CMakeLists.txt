@@ -68,6 +68,7 @@ target_link_libraries(lvba_simulator PUBLIC lvba_core PRIVATE lvba_dataset lvba_
 add_library(lvba_evaluation
   evaluation/eval_dump.cc
   evaluation/evaluator.cc
+  evaluation/shot_windows.cc
   evaluation/image_metrics.cc
   evaluation/map_renderer.cc
   evaluation/pose_metrics.cc
@@ -104,6 +105,7 @@ add_library(lvba_pipeline
   pipeline/run_html_report.cc
   pipeline/run_options.cc
   pipeline/run_outputs.cc
+  pipeline/map_output.cc
   pipeline/trainer_outputs.cc
   pipeline/run_report.cc
   pipeline/run_steps.cc

@@ -14,6 +14,7 @@
 
 #include "colmap_io/model_io.h"
 #include "geometry/timed_pose.h"
+#include "lidar/point_cloud_formats.h"
 #include "pipeline/chunk_hierarchy.h"
 #include "pipeline/chunk_plan.h"
 #include "support/run_command.h"
@@ -265,6 +266,33 @@ TEST_F(ChunkedRun, GnuParallelAndSlurmTasksGiveTheSameResult) {
   ASSERT_EQ(m.exit_code, 0) << m.output;
   EXPECT_EQ(Slurp(*dir_ / "slurm/merged/poses/camera_poses.txt"), expected);
   EXPECT_EQ(Report("slurm/merged")["hierarchy"]["nodes_kept"], 1);  // the task's node, not run again
+}
+
+// The merge evaluated and its map written in windows of 8 shots (evaluation.window_shots): the
+// same images scored, the map whole (each voxel once: about as many as the one map) and readable,
+// the trainers' cloud still there, the protocol saying so.
+TEST_F(ChunkedRun, AMergeInWindowsWritesTheWholeMapOnce) {
+  ASSERT_EQ(Chunked().exit_code, 0) << Chunked().output;
+  testing::TempDir dir;
+  const std::string plan = dir / "plan";
+  fs::copy(*dir_ / "chunked/chunks", plan, fs::copy_options::recursive);
+  std::ofstream(dir / "windows.yaml") << "evaluation:\n  window_shots: 8\n";
+  const auto merged = testing::RunCommand(kLvba + " merge-chunks --plan " + plan + " --quiet --threads 2 --config " +
+                                          dir / "windows.yaml --out " + dir / "out");
+  ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  const nlohmann::json r = nlohmann::json::parse(Slurp(dir / "out/report.json"));
+  EXPECT_EQ(r["evaluations"]["final"]["protocol"]["window_shots"], 8);
+  EXPECT_EQ(r["evaluations"]["final"]["summary"]["n_images"], 20);
+  EXPECT_EQ(Slurp(dir / "out/poses/camera_poses.txt"), Slurp(*dir_ / "chunked/poses/camera_poses.txt"));
+  const size_t whole = ReadPly(*dir_ / "chunked/map_rgb.ply").points.size();
+  const size_t windowed = ReadPly(dir / "out/map_rgb.ply").points.size();
+  EXPECT_EQ(r["counts"]["map_points"].get<size_t>(), windowed);
+  EXPECT_GT(windowed, 0.97 * whole);
+  EXPECT_LT(windowed, 1.03 * whole);
+  EXPECT_GT(ReadPly(dir / "out/sparse_pc.ply").points.size(), 0u);
+  for (const auto& e : fs::directory_iterator(dir / "out")) {
+    EXPECT_EQ(e.path().filename().string().find(".body"), std::string::npos) << e.path();
+  }
 }
 
 // The hierarchy places the chunks by their LiDAR: one level here (three chunks), two with a

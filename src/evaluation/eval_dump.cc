@@ -65,25 +65,31 @@ void WritePsnrPlotSvg(const std::string& path, const std::vector<ImageEvaluation
   file.Commit();
 }
 
+std::string RadianceMapPlyHeader(size_t points, bool normals) {
+  std::string h = "ply\nformat binary_little_endian 1.0\ncomment lvba coloured map: exposure-compensated radiance";
+  if (normals) h += ", LiDAR plane normals (0 where none)";
+  h += "\nelement vertex " + std::to_string(points) +
+       "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n";
+  if (normals) h += "property float nx\nproperty float ny\nproperty float nz\n";
+  return h + "end_header\n";
+}
+
+void WriteRadianceMapPlyRecord(std::ostream& s, const RadianceMap& map, size_t i, const std::vector<Eigen::Vector3f>* normals) {
+  s.write(reinterpret_cast<const char*>(map.xyz[i].data()), 3 * sizeof(float));
+  uint8_t rgb[3];
+  for (int c = 0; c < 3; ++c) rgb[c] = ToByte(map.radiance[i][c]);
+  s.write(reinterpret_cast<const char*>(rgb), 3);
+  if (normals != nullptr) s.write(reinterpret_cast<const char*>((*normals)[i].data()), 3 * sizeof(float));
+}
+
 void WriteRadianceMapPly(const std::string& path, const RadianceMap& map, const std::vector<Eigen::Vector3f>* normals) {
   if (normals != nullptr && normals->size() != map.Size()) {
     throw std::invalid_argument("WriteRadianceMapPly: one normal per map point expected");
   }
   AtomicFile file(path);
   std::ostream& s = file.stream();
-  s << "ply\nformat binary_little_endian 1.0\ncomment lvba coloured map: exposure-compensated radiance"
-    << (normals != nullptr ? ", LiDAR plane normals (0 where none)" : "") << "\n"
-    << "element vertex " << map.Size() << "\nproperty float x\nproperty float y\nproperty float z\n"
-    << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-  if (normals != nullptr) s << "property float nx\nproperty float ny\nproperty float nz\n";
-  s << "end_header\n";
-  for (size_t i = 0; i < map.Size(); ++i) {
-    s.write(reinterpret_cast<const char*>(map.xyz[i].data()), 3 * sizeof(float));
-    uint8_t rgb[3];
-    for (int c = 0; c < 3; ++c) rgb[c] = ToByte(map.radiance[i][c]);
-    s.write(reinterpret_cast<const char*>(rgb), 3);
-    if (normals != nullptr) s.write(reinterpret_cast<const char*>((*normals)[i].data()), 3 * sizeof(float));
-  }
+  s << RadianceMapPlyHeader(map.Size(), normals != nullptr);
+  for (size_t i = 0; i < map.Size(); ++i) WriteRadianceMapPlyRecord(s, map, i, normals);
   file.Commit();
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Pictures of an evaluation for people: per-image comparisons, a PSNR-per-frame plot, the map.
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,9 @@ void WritePsnrPlotSvg(const std::string& path, const std::vector<ImageEvaluation
 // with `normals` (one per map point), float nx ny nz.
 void WriteRadianceMapPly(const std::string& path, const RadianceMap& map,
                          const std::vector<Eigen::Vector3f>* normals = nullptr);
+// Its parts, for a map written a window at a time (pipeline/map_output.h): the header for
+// `points` points, and point i of `map` as one binary record.
+std::string RadianceMapPlyHeader(size_t points, bool normals);
+void WriteRadianceMapPlyRecord(std::ostream& s, const RadianceMap& map, size_t i, const std::vector<Eigen::Vector3f>* normals);
 
 }  // namespace lvba

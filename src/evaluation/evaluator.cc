@@ -7,17 +7,16 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <set>
 
 #include "dataset/frame_cache.h"
 #include "evaluation/eval_dump.h"
 #include "evaluation/image_metrics.h"
+#include "evaluation/shot_windows.h"
 #include "geometry/timed_pose.h"
 #include "image/image_io.h"
 #include "image/undistort.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
-#include "util/nearest_in_time.h"
 #include "util/progress.h"
 #include "util/parallel_for.h"
 
@@ -233,83 +232,19 @@ EvaluationResult EvaluateImages(const EvaluationInput& input, const EvaluationOp
   return result;
 }
 
-// Camera frames [first, last) of `input` with the LiDAR frames whose nearest camera frame is among
-// them, as an input of their own (the dataset sliced with it: `*slice`).
-EvaluationInput SliceInput(const EvaluationInput& input, size_t first, size_t last, Dataset* slice) {
-  const Dataset& d = *input.dataset;
-  slice->root = d.root;
-  slice->format = d.format;
-  slice->rig = d.rig;
-  slice->frame_cache = d.frame_cache;  // keyed by path: shared
-  slice->camera_frames.assign(d.camera_frames.begin() + first, d.camera_frames.begin() + last);
-  EvaluationInput s;
-  s.dataset = slice;
-  s.cameras = input.cameras;
-  s.world_from_cam.assign(input.world_from_cam.begin() + first, input.world_from_cam.begin() + last);
-  s.exposures.assign(input.exposures.begin() + first, input.exposures.begin() + last);
-  s.evaluated.assign(input.evaluated.begin() + first, input.evaluated.begin() + last);
-  std::vector<size_t> lidar;
-  const auto time_of = [](const CameraFrame& f) { return f.timestamp; };
-  for (size_t j = 0; j < d.lidar_frames.size(); ++j) {
-    const size_t nearest = NearestInTime(d.camera_frames, d.lidar_frames[j].timestamp, time_of);
-    if (nearest >= first && nearest < last) lidar.push_back(j);
-  }
-  for (size_t j : lidar) {
-    slice->lidar_frames.push_back(d.lidar_frames[j]);
-    s.world_from_lidar.push_back(input.world_from_lidar[j]);
-  }
-  if (d.ground_truth) {
-    GroundTruth gt;
-    gt.exposures = d.ground_truth->exposures;
-    if (d.ground_truth->world_from_cam.size() == d.camera_frames.size()) {
-      gt.world_from_cam.assign(d.ground_truth->world_from_cam.begin() + first, d.ground_truth->world_from_cam.begin() + last);
-    }
-    if (d.ground_truth->world_from_lidar.size() == d.lidar_frames.size()) {
-      for (size_t j : lidar) gt.world_from_lidar.push_back(d.ground_truth->world_from_lidar[j]);
-    }
-    slice->ground_truth = gt;
-  }
-  return s;
-}
-
-// EvaluateImages a window of `window_shots` evaluated shots at a time: each window's map is coloured
-// by its own images and their scans, so the map held is one window's, whatever the recording's
-// length. The figures are per image as before; an image near a window's edge is rendered from a
-// map its neighbours beyond the edge did not colour.
+// EvaluateImages a window of `window_shots` evaluated shots at a time (evaluation/shot_windows.h):
+// each window's map is coloured by its own images and their scans, so the map held is one
+// window's, whatever the recording's length. The figures are per image as before; an image near a
+// window's edge is rendered from a map its neighbours beyond the edge did not colour.
 EvaluationResult EvaluateImagesInWindows(const EvaluationInput& input, const EvaluationOptions& options) {
-  const Dataset& d = *input.dataset;
-  const size_t n = d.camera_frames.size(), window = static_cast<size_t>(options.window_shots);
-  // The first camera frame of every shot with an evaluated image.
-  std::vector<size_t> evaluated_shots;
-  for (size_t i = 0; i < n; ++i) {
-    const bool first_of_shot = i == 0 || d.camera_frames[i].shot != d.camera_frames[i - 1].shot;
-    if (first_of_shot) {
-      for (size_t k = i; k < n && d.camera_frames[k].shot == d.camera_frames[i].shot; ++k) {
-        if (input.evaluated[k]) {
-          evaluated_shots.push_back(i);
-          break;
-        }
-      }
-    }
-  }
-  // Windows of `window` such shots; a last one shorter than half a window joins the one before
-  // (held-out colouring needs two shots in each).
-  std::vector<size_t> window_starts;
-  for (size_t w = 0; w < evaluated_shots.size(); w += window) window_starts.push_back(w);
-  if (window_starts.size() > 1 && 2 * (evaluated_shots.size() - window_starts.back()) < window) window_starts.pop_back();
   EvaluationResult result;
-  for (size_t w = 0; w < window_starts.size(); ++w) {
-    const size_t first = w == 0 ? 0 : evaluated_shots[window_starts[w]];
-    const size_t last = w + 1 < window_starts.size() ? evaluated_shots[window_starts[w + 1]] : n;
-    Dataset slice;
-    const EvaluationInput s = SliceInput(input, first, last, &slice);
-    if (s.world_from_lidar.empty()) continue;  // no scan to colour: nothing to render
-    EvaluationResult part = EvaluateImages(s, options);
+  ForEachShotWindow(input, options.window_shots, [&](const EvaluationInput& window) {
+    EvaluationResult part = EvaluateImages(window, options);
     result.images.insert(result.images.end(), part.images.begin(), part.images.end());
     result.map_points = std::max(result.map_points, part.map_points);
     result.colourise_seconds += part.colourise_seconds;
     result.render_seconds += part.render_seconds;
-  }
+  });
   return result;
 }
 
@@ -323,9 +258,7 @@ EvaluationResult Evaluate(const EvaluationInput& input, const EvaluationOptions&
   for (size_t i = 0; i < d.camera_frames.size(); ++i) {
     if (input.evaluated[i]) frames.push_back(i);
   }
-  std::set<uint32_t> shots;
-  for (size_t i : frames) shots.insert(d.camera_frames[i].shot);
-  const bool windowed = options.window_shots > 0 && shots.size() > static_cast<size_t>(options.window_shots);
+  const bool windowed = NeedsShotWindows(input, options.window_shots);
   EvaluationResult result = windowed ? EvaluateImagesInWindows(input, options) : EvaluateImages(input, options);
   result.map_options = options.map;
   result.render_options = options.render;

@@ -167,6 +167,7 @@ void MergeAndWrite(const Dataset& d, const RunOptions& options, const ChunkPlan&
     products.exposures = result->exposures;
     products.scene = &merged.scene;
     products.map = options.evaluation.map;
+    products.map_window_shots = options.evaluation.window_shots;
     products.write_pcd = options.write_pcd;
     products.colour_points3D = options.colour_points3D;
     products.trainer = options.trainer;

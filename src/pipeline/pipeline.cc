@@ -173,6 +173,7 @@ RunResult RunPipeline(const Dataset& dataset, const RunOptions& options, const s
     products.scene = visual ? &visual->ba.scene : nullptr;
     products.plane_points = &lidar.plane_points;
     products.map = options.evaluation.map;
+    products.map_window_shots = options.evaluation.window_shots;
     // Every branch above evaluates the final poses and exposures over all frames, so its map is
     // the one to write.
     if (result.final) products.radiance_map = result.final->map;

@@ -1,18 +1,15 @@
 #include "pipeline/run_outputs.h"
 
 #include <filesystem>
-#include <iomanip>
-#include <unordered_map>
 
 #include "colmap_io/database.h"
 #include "colmap_io/model_io.h"
 #include "colmap_io/project_ini.h"
 #include "colmap_io/two_view_geometry.h"
 #include "dataset/frame_cache.h"
-#include "evaluation/eval_dump.h"
 #include "geometry/timed_pose.h"
-#include "geometry/voxel_key.h"
 #include "image/undistort.h"
+#include "pipeline/map_output.h"
 #include "pipeline/trainer_outputs.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -175,37 +172,6 @@ size_t WriteSeedDatabase(const std::string& path, const Reconstruction& model, c
   return pairs.size();
 }
 
-// Normal of the plane point in each voxel of the radiance map's grid, where there is one.
-std::vector<Eigen::Vector3f> MapNormals(const RadianceMap& map, const std::vector<PlanePoint>* plane_points,
-                                        double voxel_size) {
-  std::vector<Eigen::Vector3f> normals(map.Size(), Eigen::Vector3f::Zero());
-  if (plane_points == nullptr) return normals;
-  std::unordered_map<VoxelKey, Eigen::Vector3f, VoxelKeyHash> by_voxel;
-  for (const PlanePoint& p : *plane_points) by_voxel.emplace(VoxelKeyOf(p.xyz, voxel_size), p.normal.cast<float>());
-  for (size_t i = 0; i < map.Size(); ++i) {
-    auto it = by_voxel.find(VoxelKeyOf(map.xyz[i].cast<double>(), voxel_size));
-    if (it != by_voxel.end()) normals[i] = it->second;
-  }
-  return normals;
-}
-
-// ASCII PCD with PCL's packed rgb float, readable by pcl_viewer and CloudCompare.
-void WriteMapPcd(const std::string& path, const RadianceMap& map, const std::vector<Eigen::Vector3f>& normals) {
-  AtomicFile file(path, false);
-  std::ostream& s = file.stream();
-  s << "# .PCD v0.7 - lvba coloured map\nVERSION 0.7\nFIELDS x y z rgb normal_x normal_y normal_z\n"
-    << "SIZE 4 4 4 4 4 4 4\nTYPE F F F U F F F\nCOUNT 1 1 1 1 1 1 1\nWIDTH " << map.Size() << "\nHEIGHT 1\n"
-    << "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << map.Size() << "\nDATA ascii\n"
-    << std::setprecision(9);
-  for (size_t i = 0; i < map.Size(); ++i) {
-    const uint32_t rgb = (uint32_t(ToByte(map.radiance[i][0])) << 16) | (uint32_t(ToByte(map.radiance[i][1])) << 8) |
-                         uint32_t(ToByte(map.radiance[i][2]));
-    s << map.xyz[i].x() << " " << map.xyz[i].y() << " " << map.xyz[i].z() << " " << rgb << " " << normals[i].x() << " "
-      << normals[i].y() << " " << normals[i].z() << "\n";
-  }
-  file.Commit();
-}
-
 }  // namespace
 
 void WritePoseFiles(const std::string& dir, const Dataset& d, const std::vector<Rigid3d>& world_from_lidar,
@@ -245,17 +211,9 @@ ExportCounts WriteRunOutputs(const RunProducts& p, const std::string& dir, const
   WriteProjectIni(dir + "/project.ini", {final_abs + "/database.db", image_root, final_abs + "/sparse/0"});
   WritePoseFiles(dir, d, p.world_from_lidar, p.world_from_cam);
   WriteExposuresFile(dir + "/exposures.txt", model);
-  std::vector<bool> all(d.camera_frames.size(), true);
-  const std::shared_ptr<const RadianceMap> built =
-      p.radiance_map ? p.radiance_map
-                     : std::make_shared<const RadianceMap>(
-                           BuildRadianceMap(d, p.world_from_lidar, p.world_from_cam, p.exposures, all, p.map));
-  const RadianceMap& map = *built;
-  const std::vector<Eigen::Vector3f> normals = MapNormals(map, p.plane_points, p.map.voxel_size);
-  WriteRadianceMapPly(dir + "/map_rgb.ply", map, &normals);
-  if (p.write_pcd) WriteMapPcd(dir + "/map_rgb.pcd", map, normals);
-  WriteTrainerOutputs(d, model, p.world_from_lidar, map, p.trainer, dir);
-  counts.map_points = map.Size();
+  const RunMap map = WriteRunMap(p, dir);
+  WriteTrainerOutputs(d, model, p.world_from_lidar, *map.for_trainers, p.trainer, dir);
+  counts.map_points = map.points;
   return counts;
 }
 

@@ -42,6 +42,9 @@ struct RunProducts {
   // The map of these poses and exposures over all camera frames when the final evaluation already
   // colourised it; null: colourised here.
   std::shared_ptr<const RadianceMap> radiance_map;
+  // A recording of more shots than this colours and writes its map a window of shots at a time
+  // (pipeline/map_output.h; 0: one map).
+  int map_window_shots = 0;
   bool write_pcd = false;
   bool colour_points3D = true;
   TrainerOutputOptions trainer;  // images/, depths/, transforms.json, sparse_pc.ply
