@@ -391,7 +391,8 @@ void AddHierarchyNode(CLI::App* app) {
     const ChunkPlan plan = ReadChunkPlan(opt->plan);
     if (opt->levels) {
       if (!options.hierarchy.enabled || options.lidar.skip_ba) return;  // the merge chains the chunks
-      for (const auto& level : PlanHierarchy(HierarchyKeyframes(plan, options.hierarchy), options.hierarchy)) std::printf("%zu\n", level.size());
+      const HierarchyLevels levels = PlanHierarchy(HierarchyKeyframes(plan, options.hierarchy), options.hierarchy);
+      for (const auto& level : levels) std::printf("%zu\n", level.size());
       return;
     }
     opt->data.load.validate_images = false;  // the node reads scans only; the chunk runs checked the images
