@@ -337,9 +337,8 @@ void AddChunkReport(const std::string& run_dir, size_t k, RunResult* result) {
   }
 }
 
-// Their key holds only the options a node reads (the
-// LiDAR stage's and the hierarchy's), so a parent and its node jobs, whose other switches differ
-// (--no-eval, ...), compute the same key.
+// A node's key holds only the options a node reads (the LiDAR stage's and the hierarchy's), so a
+// parent and its node jobs, whose other switches differ (--no-eval, ...), compute the same key.
 HierarchyInputs HierarchyInputsOf(const Dataset& d, const ChunkPlan& plan, const std::string& plan_dir,
                                   const std::vector<std::string>& run_dirs, const RunOptions& options) {
   HierarchyInputs in;
