@@ -175,10 +175,7 @@ namespace {
 // Colourise and render: the per-image figures, the map and the timings, no summary.
 EvaluationResult EvaluateImages(const EvaluationInput& input, const EvaluationOptions& options) {
   const Dataset& d = *input.dataset;
-  EvaluationResult result;
-  result.map_options = options.map;
-  result.render_options = options.render;
-  result.held_out = options.held_out;
+  EvaluationResult result;  // the protocol fields are Evaluate's
   std::vector<size_t> frames;
   for (size_t i = 0; i < d.camera_frames.size(); ++i) {
     if (input.evaluated[i]) frames.push_back(i);
